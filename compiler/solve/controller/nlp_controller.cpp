@@ -1,11 +1,23 @@
 #include "solve/controller/nlp_controller.hpp"
 
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
+#include <optional>
+#include <string>
 
 #include "policy/belief_update.hpp"
 #include "solve/controller/controller_common.hpp"
@@ -297,6 +309,103 @@ class ControllerNlp : public Ipopt::TNLP {
   double vmin_ = 0, vmax_ = 0, obj_ = 0;
 };
 
+// What one Ipopt run handed back: the final iterate and the NLP's objective (maximized).
+struct IpoptOutcome {
+  std::vector<double> x;  ///< empty: no solution (Ipopt failed, or the run was cut off)
+  double objective = 0;
+};
+
+// Runs Ipopt on `nlp` under `stop`. Ipopt looks at the clock (max_cpu_time, our intermediate
+// callback) only between iterations, and one iteration can be long and cannot be interrupted:
+// the MUMPS factorization of the KKT system (reference BLAS) in the least-squares multiplier
+// estimate before the first iteration alone took 30 s on hallway with 8 nodes (7240 variables),
+// which made `pareto --time-limit 10` take 41-94 s. So Ipopt runs in a forked child process that
+// sends its final iterate back through a pipe; the parent polls the pipe and `stop` every 20 ms
+// and, once the deadline or Ctrl-C has come, leaves the child a short grace (to hand over the
+// iterate at which its callback stopped it) and then kills it, returning no solution: the caller
+// keeps its best controller so far. Without fork (or a pipe), Ipopt runs in this process.
+// The controller code is single-threaded, so forking here is safe.
+IpoptOutcome OptimizeBounded(Ipopt::IpoptApplication& app, const Ipopt::SmartPtr<ControllerNlp>& nlp,
+                             const StopControl& stop) {
+  auto in_process = [&] {
+    app.OptimizeTNLP(nlp);
+    return IpoptOutcome{nlp->solution(), nlp->objective()};
+  };
+  int fds[2];
+  if (::pipe(fds) != 0) return in_process();
+  std::fflush(nullptr);  // nothing buffered may be written twice
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return in_process();
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the compiler
+    if (::getppid() != parent) ::_exit(1);
+    ::signal(SIGINT, SIG_IGN);  // the parent decides; it kills this process
+    app.OptimizeTNLP(nlp);
+    const std::vector<double>& x = nlp->solution();
+    const uint64_t count = x.size();
+    const double obj = nlp->objective();
+    std::string buf(sizeof count + sizeof obj + count * sizeof(double), '\0');
+    std::memcpy(buf.data(), &count, sizeof count);
+    std::memcpy(buf.data() + sizeof count, &obj, sizeof obj);
+    if (count) std::memcpy(buf.data() + sizeof count + sizeof obj, x.data(), count * sizeof(double));
+    for (size_t done = 0; done < buf.size();) {
+      const ssize_t w = ::write(fds[1], buf.data() + done, buf.size() - done);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) ::_exit(1);
+      done += static_cast<size_t>(w);
+    }
+    ::_exit(0);  // no atexit handlers, no stdio flush: the parent owns those
+  }
+  ::close(fds[1]);
+  std::string buf;
+  bool eof = false, killed = false;
+  std::optional<StopControl::Clock::time_point> stop_seen;
+  constexpr auto kGrace = std::chrono::milliseconds(200);
+  while (!eof) {
+    if (stop.ShouldStop()) {
+      const auto now = StopControl::Clock::now();
+      if (!stop_seen) stop_seen = now;
+      if (now - *stop_seen >= kGrace) {
+        ::kill(pid, SIGKILL);
+        killed = true;
+        break;
+      }
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, 20);
+    if (ready < 0 && errno != EINTR) break;
+    if (ready <= 0) continue;
+    char chunk[65536];
+    const ssize_t r = ::read(fds[0], chunk, sizeof chunk);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) {
+      eof = true;
+      break;
+    }
+    buf.append(chunk, static_cast<size_t>(r));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  IpoptOutcome out;
+  uint64_t count = 0;
+  if (killed || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || buf.size() < sizeof count + sizeof(double))
+    return out;
+  std::memcpy(&count, buf.data(), sizeof count);
+  if (buf.size() != sizeof count + sizeof(double) + count * sizeof(double)) return out;
+  std::memcpy(&out.objective, buf.data() + sizeof count, sizeof(double));
+  out.x.resize(count);
+  if (count) std::memcpy(out.x.data(), buf.data() + sizeof count + sizeof(double), count * sizeof(double));
+  return out;
+}
+
 // A random starting controller near a deterministic one (node 0 the start): each node puts
 // `peak` of its mass on a random action and, per observation, on a random successor; the rest is
 // spread uniformly. When `base` is given (the warm start, a belief-grounded start), its choices
@@ -481,8 +590,8 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
     const double remaining = stop.Remaining();
     if (std::isfinite(remaining)) app->Options()->SetNumericValue("max_cpu_time", std::max(0.1, remaining));
     if (app->Initialize() != Ipopt::Solve_Succeeded) return diag::Error("nlp: Ipopt failed to initialize");
-    app->OptimizeTNLP(nlp);
-    const auto& x = nlp->solution();
+    const IpoptOutcome outcome = OptimizeBounded(*app, nlp, stop);
+    const std::vector<double>& x = outcome.x;
     if (x.empty()) continue;
     // Back to a controller: psi and eta = w / psi (clipped, renormalized).
     policy::StochasticController c = c0;
@@ -511,7 +620,7 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
     auto dev = policy::Evaluate(m, g);
     if (!dev) return dev.take_error();
     progress.Report("nlp: restart " + std::to_string(r) + ", " + std::to_string(N) + " nodes, NLP " +
-                        std::to_string(nlp->objective()) + ", stochastic " + std::to_string(sv) +
+                        std::to_string(outcome.objective) + ", stochastic " + std::to_string(sv) +
                         ", deterministic " + std::to_string(dev->value_at_start),
                     true);
     best.restarts = r + 1;
