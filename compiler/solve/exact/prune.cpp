@@ -101,8 +101,184 @@ PruneResult PruneWhole(const Candidates& cand, const std::vector<Eigen::VectorXd
                        PruneContext& ctx);
 }  // namespace
 
+// Two states: every vector is a line v(p) = a0 + (a1 - a0) p over p = b(s1) in [0, 1], and the
+// parsimonious set is the upper envelope of the lines over [0, 1]: no LP is needed. The envelope
+// of a cross-sum is the sum of the parts' envelopes, so its lines come from merging their
+// breakpoints, without forming the |A| |B| sums. Then, as Lark's filter does, envelope lines
+// that add at most the tolerance are dropped, one at a time in index order, as long as the
+// envelope of what remains stays within the tolerance of the whole envelope everywhere (so every
+// candidate is within the tolerance of the kept set, as with the filter).
+namespace {
+
+struct Line {
+  int index;  // candidate index
+  double v0, v1;
+  double slope() const { return v1 - v0; }
+  double at(double p) const { return v0 + (v1 - v0) * p; }
+};
+
+// Pieces of an upper envelope over [0, 1], left to right: line k shows from start[k] on.
+struct Envelope {
+  std::vector<Line> line;
+  std::vector<double> start;
+  double end(size_t k) const { return k + 1 < start.size() ? start[k + 1] : 1.0; }
+};
+
+// Among lines of equal slope, the larger value wins, then the lexicographically larger vector
+// (the same here), then the lower index: so a tie never depends on the input order.
+bool Before(const Line& a, const Line& b) {
+  if (a.slope() != b.slope()) return a.slope() < b.slope();
+  if (a.v0 != b.v0) return a.v0 > b.v0;
+  return a.index < b.index;
+}
+
+// The upper envelope over [0, 1] of `lines` (the monotone-chain hull, O(n log n)).
+Envelope UpperEnvelope(std::vector<Line> lines) {
+  std::sort(lines.begin(), lines.end(), Before);
+  Envelope e;
+  auto meet = [](const Line& a, const Line& b) { return (a.v0 - b.v0) / (b.slope() - a.slope()); };
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const Line& l = lines[i];
+    if (i > 0 && l.slope() == lines[i - 1].slope()) continue;  // a better parallel came first
+    while (!e.line.empty()) {
+      const double x = meet(e.line.back(), l);  // where l overtakes the last line
+      if (x >= 1.0) break;                       // never within [0, 1]: l is not shown
+      if (x <= e.start.back()) {                 // l overtakes before the last line shows
+        e.line.pop_back();
+        e.start.pop_back();
+        continue;
+      }
+      e.line.push_back(l);
+      e.start.push_back(x);
+      break;
+    }
+    if (e.line.empty()) {
+      e.line.push_back(l);
+      e.start.push_back(0.0);
+    }
+  }
+  // A line that only shows where it is overtaken (x >= 1 for every later line) stays last;
+  // lines whose piece ends left of 0 were popped by the next, which then starts at <= 0.
+  for (double& x : e.start) x = std::max(x, 0.0);
+  return e;
+}
+
+Line LineOf(const Candidates& cand, int i) {
+  double v[2];
+  cand.Get(i, v);
+  return {i, v[0], v[1]};
+}
+
+Envelope EnvelopeOf(const Candidates& cand) {
+  if (const auto* cross = dynamic_cast<const CrossSumCandidates*>(&cand)) {
+    // Sum of the parts' envelopes: a piece per interval between consecutive breakpoints.
+    const Envelope a = EnvelopeOf(MatrixCandidates(cross->a()));
+    const Envelope b = EnvelopeOf(MatrixCandidates(cross->b()));
+    const int nb = static_cast<int>(cross->b().cols());
+    Envelope e;
+    size_t i = 0, j = 0;
+    double x = 0.0;
+    for (;;) {
+      e.line.push_back(LineOf(cand, a.line[i].index * nb + b.line[j].index));
+      e.start.push_back(x);
+      const double xa = a.end(i), xb = b.end(j);
+      x = std::min(xa, xb);
+      if (x >= 1.0) break;
+      if (xa == x) ++i;
+      if (xb == x) ++j;
+    }
+    return e;
+  }
+  std::vector<Line> lines(cand.size());
+  for (int i = 0; i < cand.size(); ++i) lines[i] = LineOf(cand, i);
+  return UpperEnvelope(std::move(lines));
+}
+
+}  // namespace
+
+PruneResult PruneTwoStates(const Candidates& cand, PruneContext& ctx) {
+  PruneResult out;
+  if (cand.size() == 0) return out;
+  if (ctx.stop && ctx.stop->ShouldStop()) {
+    out.stopped = true;
+    return out;
+  }
+  const Envelope whole = EnvelopeOf(cand);
+  const std::vector<Line>& line = whole.line;  // left to right, slopes increasing
+  const int k = static_cast<int>(line.size());
+  // The kept envelope as a list of whole's pieces: removing a line hands its piece to its two
+  // neighbours, which then meet inside it.
+  std::vector<int> prev(k), next(k);
+  for (int t = 0; t < k; ++t) {
+    prev[t] = t - 1;
+    next[t] = t + 1 < k ? t + 1 : -1;
+  }
+  auto meet = [&](int a, int b) {  // where b (steeper) overtakes a
+    return (line[a].v0 - line[b].v0) / (line[b].slope() - line[a].slope());
+  };
+  auto piece = [&](int t, double* lo, double* hi) {
+    *lo = prev[t] >= 0 ? std::clamp(meet(prev[t], t), 0.0, 1.0) : 0.0;
+    *hi = next[t] >= 0 ? std::clamp(meet(t, next[t]), 0.0, 1.0) : 1.0;
+  };
+  auto whole_at = [&](double x) {
+    const size_t t = std::upper_bound(whole.start.begin(), whole.start.end(), x) - whole.start.begin();
+    return line[t == 0 ? 0 : t - 1].at(x);
+  };
+  std::vector<char> alive(k, 1);
+  if (ctx.tolerance > 0.0 && k > 1) {
+    std::vector<int> by_index(k);
+    for (int t = 0; t < k; ++t) by_index[t] = t;
+    std::sort(by_index.begin(), by_index.end(), [&](int x, int y) { return line[x].index < line[y].index; });
+    int left = k;
+    for (int t : by_index) {
+      if (left == 1) break;
+      const int a = prev[t], b = next[t];
+      double lo, hi;
+      piece(t, &lo, &hi);
+      // What shows on t's piece once it is gone: the higher of its neighbours.
+      auto rest = [&](double x) {
+        double m = -std::numeric_limits<double>::infinity();
+        if (a >= 0) m = std::max(m, line[a].at(x));
+        if (b >= 0) m = std::max(m, line[b].at(x));
+        return m;
+      };
+      // whole - rest is piecewise linear on [lo, hi], bending where whole does or where the
+      // neighbours cross: its largest value is at one of those points.
+      double gap = std::max(whole_at(lo) - rest(lo), whole_at(hi) - rest(hi));
+      if (a >= 0 && b >= 0) {
+        const double x = std::clamp(meet(a, b), lo, hi);
+        gap = std::max(gap, whole_at(x) - rest(x));
+      }
+      for (auto it = std::upper_bound(whole.start.begin(), whole.start.end(), lo);
+           it != whole.start.end() && *it < hi && gap <= ctx.tolerance; ++it)
+        gap = std::max(gap, whole_at(*it) - rest(*it));
+      if (gap > ctx.tolerance) continue;
+      alive[t] = 0;  // the whole envelope is still within the tolerance
+      --left;
+      if (a >= 0) next[a] = b;
+      if (b >= 0) prev[b] = a;
+    }
+  }
+  // Ascending candidate index, each with the middle of its piece of the kept envelope.
+  std::vector<int> order;
+  for (int t = 0; t < k; ++t)
+    if (alive[t]) order.push_back(t);
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return line[x].index < line[y].index; });
+  for (int t : order) {
+    double lo, hi;
+    piece(t, &lo, &hi);
+    const double m = 0.5 * (lo + hi);
+    Eigen::VectorXd b(2);
+    b << 1.0 - m, m;
+    out.kept.push_back(line[t].index);
+    out.witnesses.push_back(b);
+  }
+  return out;
+}
+
 PruneResult Prune(const Candidates& cand, const std::vector<Eigen::VectorXd>& seeds,
                   PruneContext& ctx) {
+  if (cand.dim() == 2 && !ctx.lp->exact()) return PruneTwoStates(cand, ctx);
   std::unique_ptr<Candidates> part[2];
   int offset = 0;
   if (!ctx.split || cand.size() < kSplitPrune || !cand.Split(&part[0], &part[1], &offset))

@@ -9,6 +9,10 @@
 // original (ascending column) order, each with a witness belief, so the result does not depend
 // on the order in which the filter discovered them.
 //
+// Two states (unless the LP is exact): each vector is a line over b(s1) in [0, 1] and the kept
+// set is the upper envelope, found without LPs (a cross-sum's by merging its parts'
+// envelopes), then thinned by the same tolerance rule (see PruneTwoStates in prune.cpp).
+//
 // A large prune (at least kSplitPrune candidates) is split in two halves, each pruned on its
 // own (in parallel when a second worker is available), and then the union of the two kept sets
 // is pruned once more; the split never depends on the number of threads, so neither does the
@@ -76,6 +80,8 @@ class CrossSumCandidates final : public Candidates {
   /// Splits a's columns (candidates are a-major), or b's when a has one column.
   bool Split(std::unique_ptr<Candidates>* lo, std::unique_ptr<Candidates>* hi,
              int* offset) const override;
+  const Eigen::Ref<const Eigen::MatrixXd>& a() const { return a_; }
+  const Eigen::Ref<const Eigen::MatrixXd>& b() const { return b_; }
 
  private:
   Eigen::Ref<const Eigen::MatrixXd> a_;

@@ -141,6 +141,80 @@ TEST_P(SplitPruneTest, SplitPruneKeepsEveryGridWinnerAndMatchesTheUnsplitFilter)
 
 INSTANTIATE_TEST_SUITE_P(Backends, SplitPruneTest, ::testing::Values("clp", "dense"));
 
+// Two states take the upper-envelope path (no LP) unless --lp exact. Oracle: CGAL's exact Lark
+// filter (the exact back end never takes the envelope path) on the same candidates, the kept
+// sets compared index for index. Integer lines in a small range make ties common: parallel
+// lines, copies, three lines through one point, lines touching the envelope at one point.
+TEST(TwoStatePrune, EnvelopeKeepsWhatTheExactFilterKeeps) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> u(-6, 6);
+  auto exact = MakeDominanceLp("exact");
+  auto fast = MakeDominanceLp("dense");
+  ASSERT_TRUE(exact->exact());
+  int useful = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int na = 3 + trial % 9, nb = 2 + trial % 5;
+    Eigen::MatrixXd a(2, na), b(2, nb);
+    for (int j = 0; j < na; ++j) a.col(j) << u(rng), u(rng);
+    for (int j = 0; j < nb; ++j) b.col(j) << u(rng) * 0.5, u(rng) * 0.5;
+    if (trial % 4 == 0) a.col(na - 1) = a.col(0);  // a copy: the lower index stays
+    Eigen::MatrixXd sums(2, na * nb);
+    for (int i = 0; i < na; ++i)
+      for (int j = 0; j < nb; ++j) sums.col(i * nb + j) = a.col(i) + b.col(j);
+    for (const Eigen::MatrixXd* m : {&a, &sums}) {
+      PruneContext ce, cf;
+      ce.lp = exact.get();
+      cf.lp = fast.get();
+      const PruneResult want = Prune(*m, {}, ce);
+      const PruneResult got = Prune(*m, {}, cf);
+      EXPECT_EQ(got.kept, want.kept) << "trial " << trial << (m == &a ? " plain" : " sums");
+      EXPECT_EQ(cf.lps, 0) << "two states need no LP";
+      for (size_t k = 0; k < got.kept.size(); ++k)
+        EXPECT_EQ(LexBestAt(*m, got.witnesses[k]), got.kept[k]) << "witness is not where it wins";
+      useful += static_cast<int>(want.kept.size());
+    }
+    // The cross-sum read as parts (envelopes merged) keeps the same sums.
+    PruneContext cc, ce;
+    cc.lp = fast.get();
+    ce.lp = exact.get();
+    EXPECT_EQ(Prune(CrossSumCandidates(a, b), {}, cc).kept, Prune(sums, {}, ce).kept) << "trial " << trial;
+  }
+  EXPECT_GT(useful, 150) << "too few useful vectors for a meaningful check";
+}
+
+TEST(TwoStatePrune, TheToleranceDropsWhatAddsLessThanIt) {
+  // (0,1) and (1,0) cross at p = 0.5 with value 0.5; (0.5 + h, 0.5 + h) peaks h above them there.
+  auto fast = MakeDominanceLp("clp");
+  for (double h : {1e-11, 1e-7}) {
+    Eigen::MatrixXd v = Cols({{0, 1}, {1, 0}, {0.5 + h, 0.5 + h}});
+    PruneContext ctx;
+    ctx.lp = fast.get();
+    ctx.tolerance = 1e-9;
+    const PruneResult r = Prune(v, {}, ctx);
+    EXPECT_EQ(r.kept, h < ctx.tolerance ? (std::vector<int>{0, 1}) : (std::vector<int>{0, 1, 2})) << h;
+  }
+  // A run of near-ties: each of the five middle lines adds 0.6e-9 over its neighbours, but
+  // dropping them all would lose more than the tolerance; what remains stays within it.
+  Eigen::MatrixXd v(2, 12);
+  for (int j = 0; j < 12; ++j) {
+    const double p = j / 11.0;  // the tangent lines of a parabola, nearly flat
+    const double f = -1e-8 * (p - 0.5) * (p - 0.5), df = -2e-8 * (p - 0.5);
+    v.col(j) << f - df * p, f + df * (1 - p);
+  }
+  PruneContext ctx;
+  ctx.lp = fast.get();
+  ctx.tolerance = 1e-9;
+  const PruneResult r = Prune(v, {}, ctx);
+  ASSERT_GE(r.kept.size(), 2u);
+  for (int i = 0; i <= 1000; ++i) {
+    const Eigen::Vector2d b(1 - i / 1000.0, i / 1000.0);
+    double all = -1e300, kept = -1e300;
+    for (int j = 0; j < 12; ++j) all = std::max(all, v.col(j).dot(b));
+    for (int j : r.kept) kept = std::max(kept, v.col(j).dot(b));
+    EXPECT_LE(all - kept, ctx.tolerance * (1 + 1e-6)) << "at p = " << b[1];
+  }
+}
+
 TEST(CrossSumCandidates, BestIsSumOfBests) {
   Eigen::MatrixXd a = Cols({{0, 1}, {1, 0}});
   Eigen::MatrixXd b = Cols({{0, 2}, {2, 0}, {0.9, 0.9}});
