@@ -191,15 +191,24 @@ TEST(Models, Variants) {
   EXPECT_EQ(ops.states[0], "novice/exploit/level0/victim0");
   // The type never changes, and is never observed directly.
   EXPECT_EQ(T(ops, "follow", "expert/exploit/level7/victim0", "novice/exploit/level7/victim0"), 0.0);
-  // The expert switches to exploring from level 4 on with probability expert_skill = 0.9.
+  // The expert switches to exploring from level 4 on with probability expert_skill = 0.9. S_e
+  // falls with frontier_loss = 0.5 of the 1 - jump = 0.99 that is not a jump, plus the jump's
+  // floor 0.01 / 10 on every level.
+  const double floor = 0.01 / 10;
   EXPECT_NEAR(T(ops, "seize", "expert/exploit/level4/victim0", "expert/explore/level3/victim0"),
-              0.9 * 0.5 * 0.92, 1e-12);
+              0.9 * (0.99 * 0.5 + floor) * 0.92, 1e-12);
   EXPECT_NEAR(T(ops, "seize", "expert/exploit/level3/victim0", "expert/exploit/level2/victim0"),
-              0.9 * 0.5 * 0.92, 1e-12);
+              0.9 * (0.99 * 0.5 + floor) * 0.92, 1e-12);
   // The intermediate is half novice (0.5) and half expert (0.1 at level 6).
   EXPECT_NEAR(T(ops, "seize", "intermediate/exploit/level6/victim0", "intermediate/exploit/level5/victim0"),
-              (0.5 * 0.5 + 0.5 * 0.1) * 0.5 * 0.92, 1e-12);
-  EXPECT_NEAR(ops.start(Index(ops.states, "expert/explore/level0/victim0")), 1.0 / 6, 1e-12);
+              (0.5 * 0.5 + 0.5 * 0.1) * (0.99 * 0.5 + floor) * 0.92, 1e-12);
+  // S_e also moves against the mode (exploit_loss = 0.05; find 0.4 x 5/10 at level 5) and jumps.
+  EXPECT_NEAR(T(ops, "follow", "novice/exploit/level5/victim0", "novice/exploit/level4/victim0"),
+              0.5 * (0.99 * 0.05 + floor) * (1 - 0.2), 1e-12);
+  EXPECT_NEAR(T(ops, "follow", "expert/explore/level0/victim0", "expert/explore/level9/victim0"),
+              0.1 * floor * 0.9, 1e-12);
+  // The start: type 1/3, action 1/2, S_e uniform over 10 levels.
+  EXPECT_NEAR(ops.start(Index(ops.states, "expert/explore/level0/victim0")), 1.0 / 60, 1e-12);
 }
 
 TEST(Models, SafetyAndCombined) {

@@ -16,11 +16,10 @@ set(VICTIM_SEARCH_CALIBRATION
   -Dexploit_gain=0.04298 -Dexplore_loss=0.06713 -Dfrontier_loss=0.02638
   -Dfind_exploit=0.009607 -Dfind_explore=0.02619 -Dfind_frontier=0.006761)
 set(VICTIM_SEARCH_PERSIST -Dpersist=0.9442)
-# The latent-type model's novice profile: the simulated novice's own persistence (the second line
-# of --calibrate). At SARSOP gap 1e-4 this model does not finish in 100 s; 3e-4 takes 0.5 s and
-# is still below the value differences between policies (about 1e-3); at 1e-3 the answer is
-# always-follow.
-set(VICTIM_SEARCH_NOVICE -Dnovice_persist=0.9359)
+# The latent-type model's own numbers (the second line of --calibrate): the simulated novice's
+# persistence, S_e's moves against the operator's mode and its multi-level jumps.
+set(VICTIM_SEARCH_LATENT -Dnovice_persist=0.9359 -Dexploit_loss=0.03222 -Dexplore_gain=0.06767
+  -Dfrontier_gain=0.03255 -Djump=0.003278)
 # The exact solver: with per-tick find rates near 0.01 the policies differ by 1e-4 in value, below
 # the point-based solvers' default gap (which give always-follow here).
 set(VICTIM_SEARCH_SOLVER --solver incprune)
@@ -57,7 +56,7 @@ victim_search_policy(paper_defaults victim_search.ipomdp
   ${VICTIM_SEARCH_SOLVER})
 victim_search_policy(latent_type victim_search_operators.ipomdp
   "models/victim_search_operators.ipomdp: latent operator type (novice/intermediate/expert), calibrated"
-  --precision 3e-4 ${VICTIM_SEARCH_CALIBRATION} ${VICTIM_SEARCH_NOVICE})
+  --precision 1e-5 ${VICTIM_SEARCH_CALIBRATION} ${VICTIM_SEARCH_LATENT})
 foreach(cost IN LISTS VICTIM_SEARCH_COSTS)
   string(REPLACE "." "_" cost_id ${cost})
   victim_search_policy(cost_${cost_id} victim_search_cost.ipomdp

@@ -85,13 +85,17 @@ int main(int argc, char** argv) {
     std::string flags;
     for (const std::string& d : c.Defines()) flags += (flags.empty() ? "" : " ") + d;
     fmt::print("{}\n", flags);
-    // The latent-type model's novice profile (models/victim_search_operators.ipomdp): how often
-    // the simulated novice's estimated mode persists, from its teleoperation runs alone.
+    // The latent-type model (models/victim_search_operators.ipomdp): how often the simulated
+    // novice's estimated mode persists, from its teleoperation runs alone, and S_e's moves against
+    // the mode and its jumps, from all runs.
+    std::string latent;
     for (size_t o = 0; o < config.operators.size(); ++o) {
       if (config.operators[o] != OperatorKind::kNovice) continue;
       const Calibration n = Calibrate(results.results[o][0]);
-      fmt::print("-Dnovice_persist={:.4g}\n", n.persist);
+      latent = fmt::format("-Dnovice_persist={:.4g}", n.persist);
     }
+    for (const std::string& d : c.LatentDefines()) latent += (latent.empty() ? "" : " ") + d;
+    fmt::print("{}\n", latent);
     return 0;
   }
   std::vector<std::string> names{policy_name};

@@ -90,5 +90,56 @@ TEST(CompiledPolicy, MissionDecisionsReplayThroughTheGeneratedRuntime) {
   EXPECT_EQ(r.seizures, switches);
 }
 
+// The latent-operator-type variant (models/victim_search_operators.ipomdp, SARSOP): a belief-
+// tracking graph. It used to follow forever: its model started at S_e = 0 and moved S_e one way
+// per action, so the simulator's first observation (S_e = 2) was impossible and sent the graph
+// back to its start node every time. These check what it does, not its bytes.
+RobotAction DecideAfter(Policy& p, const std::vector<Observation>& history) {
+  p.Reset();
+  RobotAction a = RobotAction::kFollow;
+  for (const Observation& z : history) a = p.Decide(z);
+  return a;
+}
+
+TEST(LatentTypePolicy, SeizesFromAnOperatorWhoKeepsExploitingASeenArea) {
+  ASSERT_NE(FindPolicy("latent_type"), nullptr);
+  std::unique_ptr<Policy> p = FindPolicy("latent_type")->make();
+  const HumanAction kExploit = HumanAction::kExploit, kExplore = HumanAction::kExplore;
+  // The simulator's start: S_e = 2 at the first decision, then an operator working the area.
+  std::vector<Observation> exploiting;
+  for (int e : {2, 2, 3, 3, 4, 4, 5, 5, 6}) exploiting.push_back({e, false, kExploit});
+  EXPECT_EQ(DecideAfter(*p, exploiting), RobotAction::kSeize);
+  // Moves the model's dynamics make rare (S_e falling while exploiting, a jump of 4 levels).
+  EXPECT_EQ(DecideAfter(*p, {{2, false, kExploit}, {1, false, kExploit}, {5, false, kExploit},
+                             {6, false, kExploit}, {6, false, kExploit}}),
+            RobotAction::kSeize);
+  // An operator heading on into new ground is followed, whatever the area's coverage.
+  std::vector<Observation> exploring;
+  for (int e : {2, 3, 4, 5, 6, 7, 8, 9, 9}) {
+    exploring.push_back({e, false, kExplore});
+    EXPECT_EQ(DecideAfter(*p, exploring), RobotAction::kFollow) << "S_e " << e;
+  }
+  // And in a fresh area an exploiting operator is followed too (exploitation finds most there).
+  EXPECT_EQ(DecideAfter(*p, {{2, false, kExploit}, {1, false, kExploit}, {0, false, kExploit}}),
+            RobotAction::kFollow);
+}
+
+TEST(LatentTypePolicy, InSimulatedMissionsSeizesMostFromTheNoviceAndLeastFromTheExpert) {
+  MissionConfig m;
+  m.mission_time = 300;
+  double seized[3] = {0, 0, 0};
+  for (OperatorKind k : {OperatorKind::kNovice, OperatorKind::kIntermediate, OperatorKind::kExpert}) {
+    for (uint64_t seed = 5000; seed < 5004; ++seed) {
+      std::unique_ptr<Policy> p = FindPolicy("latent_type")->make();
+      seized[static_cast<int>(k)] += RunMission(m, k, *p, seed).seized_time;
+    }
+  }
+  const double total = 4 * m.mission_time;
+  EXPECT_GT(seized[0], 0.5 * total);  // the novice mostly wanders in seen ground
+  EXPECT_GT(seized[0], seized[1]);
+  EXPECT_GT(seized[1], seized[2]);
+  EXPECT_LT(seized[2], 0.25 * total);  // the expert mostly heads for its next victim
+}
+
 }  // namespace
 }  // namespace victim_search
