@@ -22,8 +22,10 @@ namespace ipomdpc::solve::exact {
 struct LpResult {
   bool feasible = true;       ///< false when the region is empty
   bool beats = false;         ///< margin > tolerance, decided in the back end's arithmetic
-  double margin = 0.0;        ///< optimum of c.b - t (+inf when there are no competitors)
-  Eigen::VectorXd belief;     ///< the optimal b (a witness when margin > tolerance)
+  /// Optimum of c.b - t (+inf when there are no competitors); the dense back end may stop at a
+  /// bound that decides `beats`: c's lead at `belief` when it beats, an upper bound otherwise.
+  double margin = 0.0;
+  Eigen::VectorXd belief;     ///< a witness (c leads every competitor there) when it beats
 };
 
 class DominanceLp {

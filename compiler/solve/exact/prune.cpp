@@ -12,17 +12,12 @@ int LexBestAt(const Eigen::Ref<const Eigen::MatrixXd>& vectors, const Eigen::Vec
   const int n = static_cast<int>(vectors.cols());
   if (n == 0) return -1;
   const int rows = static_cast<int>(vectors.rows());
-  // Values at b without a temporary (this runs for every seed of every prune).
-  thread_local std::vector<double> v;
+  // Values at b (one matrix-vector product) into a reused buffer: this runs for every seed and
+  // every LP of every prune.
+  thread_local Eigen::VectorXd v;
   v.resize(n);
-  double m = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n; ++i) {
-    const double* a = vectors.col(i).data();
-    double x = 0.0;
-    for (int s = 0; s < rows; ++s) x += a[s] * b[s];
-    v[i] = x;
-    m = std::max(m, x);
-  }
+  v.noalias() = vectors.transpose() * b;
+  const double m = v.maxCoeff();
   double tie = 1e-12 * std::max(1.0, std::abs(m));
   int best = -1;
   for (int i = 0; i < n; ++i) {
@@ -432,7 +427,9 @@ PruneResult PruneWhole(const Candidates& cand, const std::vector<Eigen::VectorXd
           break;
         }
       }
-      int j = cand.BestAt(b);
+      // Every candidate before i is decided: a winner is beaten at b, and a discarded one is
+      // within the tolerance of the winners, so neither is best there.
+      int j = cand.BestAtFrom(b, i);
       if (j == i || state[j] != kUndecided) {
         add_winner(i, b);
       } else {

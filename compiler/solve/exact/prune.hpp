@@ -46,6 +46,12 @@ class Candidates {
   virtual void Get(int i, double* out) const = 0;
   /// The best candidate at b, with LexBestAt's tie-breaking.
   virtual int BestAt(const Eigen::VectorXd& b) const = 0;
+  /// The same, when every candidate below `first` is known not to be best at b (a hint: the
+  /// answer is BestAt's either way).
+  virtual int BestAtFrom(const Eigen::VectorXd& b, int first) const {
+    (void)first;
+    return BestAt(b);
+  }
   /// Splits into candidates [0, offset) and [offset, size()) when the representation allows.
   virtual bool Split(std::unique_ptr<Candidates>* lo, std::unique_ptr<Candidates>* hi,
                      int* offset) const = 0;
@@ -59,6 +65,9 @@ class MatrixCandidates final : public Candidates {
   int dim() const override { return static_cast<int>(m_.rows()); }
   void Get(int i, double* out) const override;
   int BestAt(const Eigen::VectorXd& b) const override { return LexBestAt(m_, b); }
+  int BestAtFrom(const Eigen::VectorXd& b, int first) const override {
+    return first + LexBestAt(m_.rightCols(m_.cols() - first), b);
+  }
   bool Split(std::unique_ptr<Candidates>* lo, std::unique_ptr<Candidates>* hi,
              int* offset) const override;
 
