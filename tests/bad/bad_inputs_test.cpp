@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -53,12 +53,16 @@ TEST(BadIpomdp, EachCaseGivesExactlyItsExpectedMessage) {
   const bool update = std::getenv("IPOMDPC_UPDATE_GOLDENS") != nullptr;
   for (const auto& path : cases) {
     SCOPED_TRACE(path.string());
-    const auto start = std::chrono::steady_clock::now();
+    // CPU time of this process (the front end is single-threaded), not wall clock: a loaded
+    // machine (CTest in parallel, the sanitizer stage) must not fail it, an allocation or a loop
+    // over an enormous declared size still does.
+    const std::clock_t start = std::clock();
     bool failed = false;
     const std::string got = Outcome(path.string(), &failed);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
     EXPECT_TRUE(failed) << got;
-    EXPECT_LT(seconds, 2.0) << "a bad model must be rejected quickly (enormous sizes are estimated, not allocated)";
+    EXPECT_LT(seconds, 2.0)
+        << "CPU seconds: a bad model must be rejected quickly (enormous sizes are estimated, not allocated)";
     EXPECT_NE(got.find(": error: "), std::string::npos) << got;
     fs::path expected_path = path;
     expected_path.replace_extension(".expected");

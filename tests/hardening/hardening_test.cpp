@@ -1,7 +1,8 @@
 // Hardening checks on the `ipomdpc` executable (tests/hardening/):
-// - resource limits: a model declaring 10^12 states (either format) fails in milliseconds with an
-//   error naming the sizes; --time-limit and Ctrl-C (SIGINT) stop a hard solve within 1 s of
-//   overshoot with a valid best-so-far result, and --time-limit bounds a whole `compile`;
+// - resource limits: a model declaring 10^12 states (either format) fails in milliseconds of CPU
+//   time, without allocating, with an error naming the sizes; --time-limit and Ctrl-C (SIGINT)
+//   stop every solver (`solve`, `compile`, `pareto`) within 1 s of overshoot with a valid
+//   best-so-far result, and --time-limit bounds a whole `compile`;
 // - determinism: every model compiles to byte-identical output with 1 and 2 threads and from
 //   different working directories;
 // - degenerate models (tests/hardening/degenerate/): each either compiles or fails with a clear
@@ -9,6 +10,7 @@
 //   over the horizon.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,21 +35,44 @@ const std::string kExe = IPOMDPC_EXE;
 const std::string kBench = IPOMDPC_BENCHMARKS_DIR;
 const std::string kSource = IPOMDPC_SOURCE_DIR;
 
+// Sanitized builds (clang ASan+UBSan at -O1, scripts/sanitize) run ipomdpc about 4x slower (the
+// 10^12-state .ipomdp check: 0.11 -> 0.48 s CPU): CPU-time bounds are scaled by kSlowdown there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowdown = 4.0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kSlowdown = 4.0;
+#else
+constexpr double kSlowdown = 1.0;
+#endif
+#else
+constexpr double kSlowdown = 1.0;
+#endif
+
 struct RunResult {
-  int exit_code = -1;  ///< -signal when killed by a signal
-  double seconds = 0;
-  std::string err;     ///< stderr
+  int exit_code = -1;      ///< -signal when killed by a signal
+  double seconds = 0;      ///< wall clock, fork to exit
+  double cpu_seconds = 0;  ///< user + system CPU time of the process (and of children it reaped)
+  double sigint_at = -1;   ///< wall clock at which SIGINT was sent (-1: not sent)
+  long max_rss_kb = 0;     ///< peak resident set size
+  std::string out, err;    ///< stdout, stderr
 };
 
-// Runs ipomdpc with `args` in `cwd`; after `sigint_after` seconds (when >= 0) sends SIGINT.
-RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, double sigint_after = -1) {
-  const fs::path err_path = fs::temp_directory_path() / ("ipomdpc_hardening_" + std::to_string(::getpid()) + ".err");
+// Runs ipomdpc with `args` in `cwd`; after `sigint_after` seconds (when >= 0) sends SIGINT. A run
+// still going after `kill_after` seconds is killed (the test then fails instead of hanging).
+RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, double sigint_after = -1,
+                     double kill_after = 120) {
+  const std::string stem = "ipomdpc_hardening_" + std::to_string(::getpid());
+  const fs::path err_path = fs::temp_directory_path() / (stem + ".err");
+  const fs::path out_path = fs::temp_directory_path() / (stem + ".out");
   const auto start = Clock::now();
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (::chdir(cwd.c_str()) != 0) ::_exit(127);
     FILE* f = std::freopen(err_path.c_str(), "w", stderr);
+    FILE* o = std::freopen(out_path.c_str(), "w", stdout);
     (void)f;
+    (void)o;
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(kExe.c_str()));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -56,20 +81,57 @@ RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, 
     ::_exit(127);
   }
   RunResult r;
-  if (sigint_after >= 0) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(sigint_after));
-    ::kill(pid, SIGINT);
-  }
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   int status = 0;
-  ::waitpid(pid, &status, 0);
-  r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  rusage usage{};
+  bool killed = false;
+  while (::wait4(pid, &status, WNOHANG, &usage) == 0) {
+    if (sigint_after >= 0 && r.sigint_at < 0 && elapsed() >= sigint_after) {
+      ::kill(pid, SIGINT);
+      r.sigint_at = elapsed();
+    }
+    if (!killed && elapsed() >= kill_after) {
+      ::kill(pid, SIGKILL);
+      killed = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  r.seconds = elapsed();
+  r.cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                  1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  r.max_rss_kb = usage.ru_maxrss;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
   std::ifstream in(err_path);
   std::stringstream ss;
   ss << in.rdbuf();
   r.err = ss.str();
+  std::ifstream in_out(out_path);
+  std::stringstream so;
+  so << in_out.rdbuf();
+  r.out = so.str();
   fs::remove(err_path);
+  fs::remove(out_path);
   return r;
+}
+
+// The issue's bound: a time limit or Ctrl-C is honoured within 1 s of overshoot.
+constexpr double kOvershoot = 1.0;
+
+// Checks that a run stopped within kOvershoot of `deadline` (seconds after its start). On an idle
+// machine that is its wall-clock time. On a loaded one (CTest runs tests in parallel; CI's sanitizer
+// stage ran at load 9 on 2 cores) a process waits for a core and its wall-clock overshoot says
+// little, so the overshoot is counted in CPU time: the wall-clock overshoot times the share of a
+// core the process had over its run (cpu / wall, at most 1), which on an idle machine is the
+// wall-clock overshoot itself. Still fails on a real regression: an uninterruptible step of N CPU
+// seconds past the deadline counts N at any load (Ipopt's 30-s factorization on hallway, 8 nodes,
+// counted 38). Sanitized builds get kSlowdown times the slack.
+void ExpectStopsWithin(const RunResult& r, double deadline, const std::string& what) {
+  const double share = r.seconds > 0 ? std::min(1.0, r.cpu_seconds / r.seconds) : 1.0;
+  const double overshoot = std::max(0.0, r.seconds - deadline) * share;
+  EXPECT_LE(overshoot, kOvershoot * kSlowdown)
+      << what << ": stopped " << r.seconds << " s after its start (deadline " << deadline << " s) with "
+      << r.cpu_seconds << " s of CPU time: " << overshoot << " CPU s past the deadline\n"
+      << r.err;
 }
 
 std::string ReadAll(const fs::path& p) {
@@ -92,12 +154,23 @@ void ExpectFinite(const std::string& text, const std::string& what) {
   EXPECT_FALSE(std::regex_search(text, m, bad)) << what << " holds '" << m.str(2) << "'";
 }
 
+// "Fails in milliseconds": measured in CPU time (0.01 s for .POMDP, 0.11 s for .ipomdp here;
+// 0.04 and 0.48 s under ASan), so a loaded machine does not fail it (2.06 s of wall clock under
+// ASan at load 9), and bounded at 0.5 s (x kSlowdown), which a solver-sized allocation or a loop
+// over the declared states would exceed. The peak memory (12 and 73 MB; 36 and 180 MB under ASan)
+// must stay far below what even one vector over 10^12 states would take.
+void ExpectFastAndSmall(const RunResult& r) {
+  EXPECT_LT(r.cpu_seconds, 0.5 * kSlowdown) << "CPU seconds (wall " << r.seconds << " s)";
+  EXPECT_LT(r.max_rss_kb, 512L * 1024) << "peak RSS in KiB";
+}
+
 TEST(ResourceLimits, TeraStateCassandraModelFailsInMilliseconds) {
   const fs::path dir = TempDir("tera");
-  std::ofstream(dir / "big.POMDP") << "discount: 0.9\nvalues: reward\nstates: 1000000000000\nactions: 2\nobservations: 2\n";
+  std::ofstream(dir / "big.POMDP")
+      << "discount: 0.9\nvalues: reward\nstates: 1000000000000\nactions: 2\nobservations: 2\n";
   RunResult r = RunIpomdpc({"check", "big.POMDP"}, dir);
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_LT(r.seconds, 1.0);
+  ExpectFastAndSmall(r);
   EXPECT_NE(r.err.find("big.POMDP:3:9: error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("states"), std::string::npos) << r.err;
 }
@@ -109,7 +182,7 @@ TEST(ResourceLimits, TeraStateIpomdpModelFailsInMilliseconds) {
                                        "transition s {\n  otherwise -> s\n}\nstart s = uniform\n";
   RunResult r = RunIpomdpc({"check", "big.ipomdp"}, dir);
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_LT(r.seconds, 1.0);
+  ExpectFastAndSmall(r);
   EXPECT_NE(r.err.find("big.ipomdp:4:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("s(1000000) x t(1000000) = 1000000000000 states"), std::string::npos)
@@ -121,7 +194,8 @@ TEST(ResourceLimits, MaxMemoryRejectsAModelBeforeAllocating) {
   // hallway: 60 states x 5 actions x 21 observations; 4 KB is far too little, 1 GB enough.
   RunResult small = RunIpomdpc({"check", kBench + "/pomdp/hallway.POMDP", "--max-memory", "4KB"}, dir);
   EXPECT_NE(small.exit_code, 0);
-  EXPECT_NE(small.err.find("60 states x 5 actions x 21 observations need at least"), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("60 states x 5 actions x 21 observations need at least"), std::string::npos)
+      << small.err;
   EXPECT_NE(small.err.find("more than --max-memory"), std::string::npos) << small.err;
   RunResult big = RunIpomdpc({"check", kBench + "/pomdp/hallway.POMDP", "--max-memory", "1GB"}, dir);
   EXPECT_EQ(big.exit_code, 0) << big.err;
@@ -132,39 +206,74 @@ TEST(ResourceLimits, MaxMemoryRejectsAModelBeforeAllocating) {
   EXPECT_NE(lang.err.find("more than --max-memory 1.0 KiB"), std::string::npos) << lang.err;
 }
 
-// No solver converges on hallway (60 states, 21 observations) in seconds: --time-limit 2 must stop
-// every solver by 3 s with its best complete result.
+// `solve -o out` wrote out.json with a finite value at the start belief (other fields may be null
+// after a cut: e.g. policy_graph_reachable when the graph could not be evaluated in time).
+void ExpectFiniteValueAtStart(const std::string& json, const std::string& err) {
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(json, m, std::regex(R"re("value_at_start": ([^,\n]+))re"))) << err;
+  const std::string v = m.str(1);
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  EXPECT_TRUE(end != v.c_str() && std::isfinite(x)) << "value_at_start: " << v;
+}
+
+// A model no solver finishes in seconds: hallway (60 states, 21 observations); for enum, which
+// refuses hallway at once (more than 2*10^7 vectors in an epoch), 4x3.95.
+std::string HardModelFor(const std::string& solver) {
+  return kBench + (solver == "enum" ? "/pomdp/4x3.95.POMDP" : "/pomdp/hallway.POMDP");
+}
+
+const std::vector<std::string> kAllSolvers = {"enum",  "witness", "incprune", "pbvi", "perseus",
+                                              "hsvi2", "sarsop",  "bpi",      "nlp"};
+
+// --time-limit 1 stops every solver of `ipomdpc solve` within 1 s of overshoot with its best
+// complete result (the policy stage included: solve certifies the graph like compile).
 TEST(ResourceLimits, TimeLimitStopsAHardSolveWithAResult) {
   const fs::path dir = TempDir("timelimit");
-  for (const std::string solver : {"incprune", "pbvi", "hsvi2", "sarsop", "bpi"}) {
+  for (const std::string& solver : kAllSolvers) {
     SCOPED_TRACE(solver);
     fs::remove(dir / "out.json");
-    RunResult r = RunIpomdpc({"solve", kBench + "/pomdp/hallway.POMDP", "--solver", solver, "--time-limit", "2",
-                              "-o", "out"},
-                             dir);
-    EXPECT_LE(r.seconds, 3.0);
+    RunResult r = RunIpomdpc(
+        {"solve", HardModelFor(solver), "--solver", solver, "--time-limit", "1", "-o", "out"}, dir);
+    ExpectStopsWithin(r, 1.0, "solve --solver " + solver + " --time-limit 1");
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    const std::string out = ReadAll(dir / "out.json");
-    EXPECT_NE(out.find("\"value_at_start\""), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("(time limit)"), std::string::npos) << "the solve must have been cut: " << r.out;
+    ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
   }
+}
+
+// The controller NLP with 8 nodes on hallway (7240 variables): one factorization of Ipopt's KKT
+// system takes 30 s and cannot be interrupted between iterations; Ipopt runs in a child process
+// killed at the limit (solve/controller/nlp_controller.cpp). Before: 42.9 s at a 2-s limit.
+TEST(ResourceLimits, TimeLimitStopsALongIpoptIteration) {
+  const fs::path dir = TempDir("timelimit_nlp");
+  RunResult r = RunIpomdpc({"solve", kBench + "/pomdp/hallway.POMDP", "--solver", "nlp", "--max-nodes", "8",
+                            "--time-limit", "2", "-o", "out"},
+                           dir);
+  ExpectStopsWithin(r, 2.0, "solve --solver nlp --max-nodes 8 --time-limit 2");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
 }
 
 // The same limit bounds the whole `compile`: the solver stops early enough for extraction,
 // minimization, exact evaluation and emission, which themselves stop at the limit (a large graph
-// is then emitted without a certified value, with a warning). Every solver family, hallway's
+// is then emitted without a certified value, with a warning). Every solver, hallway's
 // point-based graphs being the large ones (a 3500-unknown evaluation took 3-6 s by LU).
 TEST(ResourceLimits, TimeLimitBoundsTheWholeCompile) {
   const fs::path dir = TempDir("timelimit_compile");
-  for (const std::string solver : {"incprune", "pbvi", "perseus", "hsvi2", "sarsop", "bpi"}) {
-    // 5 s too where the graphs grow with time (SARSOP: 98 nodes x 60 states after 10 s).
-    for (const std::string limit : {"2", "5"}) {
-      if (limit == "5" && solver != "sarsop") continue;
+  for (const std::string& solver : kAllSolvers) {
+    // 2 s for the point-based solvers, whose graphs are large enough for the evaluation to be cut,
+    // 5 s too where the graphs grow with time (SARSOP: 98 nodes x 60 states after 10 s); 1 s for
+    // the exact and controller solvers (small graphs), to keep the test short.
+    const bool point = solver == "pbvi" || solver == "perseus" || solver == "hsvi2" || solver == "sarsop";
+    for (const std::string limit : {"1", "2", "5"}) {
+      if ((limit == "1") == point || (limit == "5" && solver != "sarsop")) continue;
       SCOPED_TRACE(solver + " --time-limit " + limit);
       fs::remove(dir / "out.json");
-      RunResult r = RunIpomdpc({"compile", kBench + "/pomdp/hallway.POMDP", "--solver", solver, "--time-limit", limit,
+      RunResult r = RunIpomdpc({"compile", HardModelFor(solver), "--solver", solver, "--time-limit", limit,
                                 "--quiet", "--format", "json", "-o", "out.json"},
                                dir);
-      EXPECT_LE(r.seconds, std::stod(limit) + 1.0) << r.err;
+      ExpectStopsWithin(r, std::stod(limit), "compile --solver " + solver + " --time-limit " + limit);
       EXPECT_EQ(r.exit_code, 0) << r.err;
       const std::string out = ReadAll(dir / "out.json");
       EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
@@ -173,16 +282,68 @@ TEST(ResourceLimits, TimeLimitBoundsTheWholeCompile) {
   }
 }
 
+// `pareto --time-limit S` is a limit per node budget. Budget 8 on hallway is the one that took
+// 93.6 s at a 10-s limit (BPI stops at half the limit; the NLP then sat in one uninterruptible
+// Ipopt factorization); at 2 s the NLP starts after about 1 s.
+TEST(ResourceLimits, TimeLimitBoundsAParetoBudget) {
+  const fs::path dir = TempDir("timelimit_pareto");
+  RunResult r = RunIpomdpc(
+      {"pareto", kBench + "/pomdp/hallway.POMDP", "--max-nodes", "8", "--time-limit", "2", "--json"}, dir);
+  ExpectStopsWithin(r, 2.0, "pareto --max-nodes 8 --time-limit 2");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ExpectFinite(r.out, "pareto output");
+  EXPECT_NE(r.out.find("\"max_nodes\": 8,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"value\": "), std::string::npos) << r.out;
+}
+
 TEST(ResourceLimits, CtrlCStopsAHardExactSolveWithAResult) {
   const fs::path dir = TempDir("sigint");
-  RunResult r = RunIpomdpc({"compile", kBench + "/pomdp/hallway.POMDP", "--solver", "incprune", "--quiet", "--format", "json",
-                     "-o", "out.json"},
-                    dir, /*sigint_after=*/1.5);
-  EXPECT_LE(r.seconds, 2.5) << "SIGINT at 1.5 s must stop the solve within 1 s";
+  RunResult r = RunIpomdpc({"compile", kBench + "/pomdp/hallway.POMDP", "--solver", "incprune", "--quiet",
+                            "--format", "json", "-o", "out.json"},
+                           dir, /*sigint_after=*/1.5);
+  ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
+  ExpectStopsWithin(r, r.sigint_at, "compile --solver incprune, SIGINT");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const std::string out = ReadAll(dir / "out.json");
   EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
   ExpectFinite(out, "output after SIGINT");
+}
+
+// Ctrl-C on `ipomdpc solve` with a point-based solver and both controller solvers, and on
+// `pareto`: a clean exit within 1 s with the best result written. The NLP (8 nodes; with
+// --time-limit 2 its Ipopt run starts after about 1 s) sits in an uninterruptible Ipopt
+// factorization when the SIGINT comes at 1.3 s; the report must say "interrupted", not "time
+// limit", so the limit is not what stopped it. `pareto` stops after the interrupted budget.
+TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
+  const fs::path dir = TempDir("sigint_families");
+  const std::string hallway = kBench + "/pomdp/hallway.POMDP";
+  struct Case {
+    std::vector<std::string> extra;
+    double sigint_after;
+  };
+  for (const Case& c : {Case{{"--solver", "sarsop"}, 1.0}, Case{{"--solver", "bpi"}, 1.0},
+                        Case{{"--solver", "nlp", "--max-nodes", "8", "--time-limit", "2"}, 1.3}}) {
+    SCOPED_TRACE(c.extra[1]);
+    fs::remove(dir / "out.json");
+    std::vector<std::string> args = {"solve", hallway, "-o", "out"};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    RunResult r = RunIpomdpc(args, dir, c.sigint_after);
+    ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
+    ExpectStopsWithin(r, r.sigint_at, "solve --solver " + c.extra[1] + ", SIGINT");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("(interrupted)"), std::string::npos) << r.out;
+    ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
+  }
+  RunResult p = RunIpomdpc({"pareto", hallway, "--max-nodes", "8,16", "--time-limit", "2", "--json"}, dir,
+                           /*sigint_after=*/1.3);
+  ASSERT_GE(p.sigint_at, 0) << "finished before the SIGINT: " << p.err;
+  ExpectStopsWithin(p, p.sigint_at, "pareto, SIGINT");
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_NE(p.out.find("\"max_nodes\": 8,"), std::string::npos)
+      << "the interrupted budget's point: " << p.out;
+  EXPECT_EQ(p.out.find("\"max_nodes\": 16,"), std::string::npos)
+      << "no budget after the interrupt: " << p.out;
+  ExpectFinite(p.out, "pareto output after SIGINT");
 }
 
 // Every model in models/ and five shared benchmarks, compiled with 1 and with 2 threads from two
@@ -207,13 +368,13 @@ TEST(Determinism, OneAndTwoThreadsDifferentDirectoriesSameBytes) {
     for (const std::string format : {"cpp", "json"}) {
       SCOPED_TRACE(model + " " + format);
       const std::string out = "out." + format;
-      RunResult r1 = RunIpomdpc({"compile", model, "--solver", "incprune", "--horizon", horizon, "--threads", "1",
-                                 "--quiet", "--format", format, "-o", out},
+      RunResult r1 = RunIpomdpc({"compile", model, "--solver", "incprune", "--horizon", horizon, "--threads",
+                                 "1", "--quiet", "--format", format, "-o", out},
                                 a);
       ASSERT_EQ(r1.exit_code, 0) << r1.err;
       const std::string rel = fs::relative(model, b).string();
-      RunResult r2 = RunIpomdpc({"compile", rel, "--solver", "incprune", "--horizon", horizon, "--threads", "2",
-                                 "--quiet", "--format", format, "-o", out},
+      RunResult r2 = RunIpomdpc({"compile", rel, "--solver", "incprune", "--horizon", horizon, "--threads",
+                                 "2", "--quiet", "--format", format, "-o", out},
                                 b);
       ASSERT_EQ(r2.exit_code, 0) << r2.err;
       const std::string x = ReadAll(a / out), y = ReadAll(b / out);
@@ -231,7 +392,8 @@ TEST(Determinism, OneAndTwoThreadsDifferentDirectoriesSameBytes) {
 TEST(Degenerate, DiscountOneWithAHorizonIsEvaluatedOverTheHorizon) {
   const fs::path dir = TempDir("discount_one");
   const std::string model = kSource + "/tests/hardening/degenerate/discount-one.POMDP";
-  RunResult c = RunIpomdpc({"compile", model, "--horizon", "10", "--quiet", "--format", "json", "-o", "g.json"}, dir);
+  RunResult c =
+      RunIpomdpc({"compile", model, "--horizon", "10", "--quiet", "--format", "json", "-o", "g.json"}, dir);
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_EQ(c.err.find("cannot evaluate"), std::string::npos) << c.err;
   const std::string graph = ReadAll(dir / "g.json");
@@ -268,17 +430,20 @@ TEST(Degenerate, DiscountOneWithAHorizonIsEvaluatedOverTheHorizon) {
 TEST(Degenerate, EachSolvesOrFailsClearlyNeverNaN) {
   const fs::path dir = TempDir("degenerate");
   std::vector<fs::path> models;
-  for (const auto& e : fs::directory_iterator(kSource + "/tests/hardening/degenerate")) models.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(kSource + "/tests/hardening/degenerate"))
+    models.push_back(e.path());
   std::sort(models.begin(), models.end());
   ASSERT_GE(models.size(), 9u);
   for (const auto& model : models) {
     std::vector<std::vector<std::string>> runs = {{"--horizon", "10"}};
-    if (model.filename() != "discount-one.POMDP") runs.push_back({"--solver", "perseus", "--time-limit", "3"});
+    if (model.filename() != "discount-one.POMDP")
+      runs.push_back({"--solver", "perseus", "--time-limit", "3"});
     for (auto args : runs) {
       SCOPED_TRACE(model.filename().string() + " " + args[1]);
       for (const std::string format : {"json", "cpp"}) {
         fs::remove(dir / "out");
-        std::vector<std::string> cmd = {"compile", model.string(), "--quiet", "--format", format, "-o", "out"};
+        std::vector<std::string> cmd = {"compile", model.string(), "--quiet", "--format",
+                                        format,    "-o",           "out"};
         cmd.insert(cmd.end(), args.begin(), args.end());
         RunResult r = RunIpomdpc(cmd, dir);
         ASSERT_GE(r.exit_code, 0) << "killed by signal " << -r.exit_code << "\n" << r.err;
