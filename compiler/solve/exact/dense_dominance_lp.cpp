@@ -9,10 +9,12 @@
 //   maximise  c_0 - T + sum_s (c_s - c_0) b_s + u
 //   s.t.      sum_s (w_i(s) - w_i(0)) b_s + u <= T - w_i(0)   (>= 0)   for each competitor i
 //             sum_s b_s <= 1
-// Dantzig pricing, Bland's rule after degenerate pivots (no cycling). The solve stops as soon as
-// `beats` is decided: at a belief where c is above every competitor by more than the tolerance
-// (the margin reported is then c's lead there, a lower bound on the optimum), or when a
-// relaxation's optimum is at most the tolerance (an upper bound). A competitor added during
+// Dantzig pricing, Bland's rule after degenerate pivots (no cycling). The solve stops early when
+// a relaxation's optimum is at most the tolerance (an upper bound: c does not beat). A candidate
+// that beats is solved to the optimum, so its witness is the belief where it leads most: the
+// best candidate there, which the filter keeps next, then does not depend on how the LP got
+// there (stopping at the first belief where c leads changed which vectors an epsilon-pruned
+// 4x3.95 kept, and it no longer converged). A competitor added during
 // constraint generation becomes a new dictionary row at the current optimum and a few dual
 // simplex pivots restore feasibility, instead of a new solve from scratch. Region rows are not
 // supported by this back end (nothing in the exact solvers uses them).
@@ -109,10 +111,6 @@ class DenseDominanceLp final : public DominanceLp {
         if (values_[i] > top) top = values_[i], arg = i;
       double cb = 0.0;
       for (int s = 0; s < n_; ++s) cb += c[s] * b[s];
-      if (cb - top > tolerance) {
-        z = cb - top;  // c beats every competitor at b by more than the tolerance: decided
-        break;
-      }
       if (solved && (in_active_[arg] || cb - top >= z - 1e-13 * (1.0 + std::abs(z)))) {
         z = cb - top;  // the relaxed optimum is feasible for the full LP
         break;

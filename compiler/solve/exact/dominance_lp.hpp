@@ -22,10 +22,10 @@ namespace ipomdpc::solve::exact {
 struct LpResult {
   bool feasible = true;       ///< false when the region is empty
   bool beats = false;         ///< margin > tolerance, decided in the back end's arithmetic
-  /// Optimum of c.b - t (+inf when there are no competitors); the dense back end may stop at a
-  /// bound that decides `beats`: c's lead at `belief` when it beats, an upper bound otherwise.
+  /// Optimum of c.b - t (+inf when there are no competitors); when c does not beat, the dense
+  /// back end may stop at an upper bound of it that is at most the tolerance.
   double margin = 0.0;
-  Eigen::VectorXd belief;     ///< a witness (c leads every competitor there) when it beats
+  Eigen::VectorXd belief;     ///< the optimal b (a witness when it beats)
 };
 
 class DominanceLp {
