@@ -64,10 +64,18 @@ ActionVectors FibVectors(const PointModel& pm, const BoundOptions& opts, const S
   for (int it = 0; it < opts.max_iterations; ++it) {
     for (int a = 0; a < A; ++a) alpha.col(a) = out.vectors[a];
     double res = 0;
-    for (int a = 0; a < A; ++a) {
+    // One sweep costs Z sparse-dense products per action (seconds on search_and_safety, 1920
+    // observations): the stop is polled per observation, and a cut sweep is dropped (the vectors
+    // of the last whole sweep, or the initial constant, are an upper bound).
+    bool cut = false;
+    for (int a = 0; a < A && !cut; ++a) {
       Eigen::VectorXd acc = Eigen::VectorXd::Zero(S);
       const auto& O = pm.O(a);
       for (int z = 0; z < Z; ++z) {
+        if (stop && stop->ShouldStop()) {
+          cut = true;
+          break;
+        }
         // w(s', a') = O_a(s', z) alpha_a'(s'); skip observations that never occur after a.
         w.setZero();
         bool any = false;
@@ -81,9 +89,11 @@ ActionVectors FibVectors(const PointModel& pm, const BoundOptions& opts, const S
         tw.noalias() = pm.T(a) * w;
         acc += tw.rowwise().maxCoeff();
       }
+      if (cut) break;
       next[a] = pm.RewardVector(a) + g * acc;
       res = std::max(res, (next[a] - out.vectors[a]).lpNorm<Eigen::Infinity>());
     }
+    if (cut) break;
     // Keep the pointwise minimum so the sequence never rises (it is monotone anyway).
     for (int a = 0; a < A; ++a) out.vectors[a] = next[a].cwiseMin(out.vectors[a]);
     out.iterations = it + 1;
