@@ -13,6 +13,8 @@
 //   exploit_loss  = P(S_e down | exploit, follow)     explore_gain = P(S_e up | explore, follow)
 //   frontier_gain = P(S_e up | seize)                 jump = P(|S_e change| >= 2), all steps
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,5 +35,31 @@ struct Calibration {
 
 /// From the decision logs of recorded missions (MissionConfig::record_trajectory).
 Calibration Calibrate(const std::vector<MissionResult>& runs, int levels = 10);
+
+// The safety initiative's model (models/safety_initiative.ipomdp) from the per-tick safety logs
+// (MissionResult::safety_log, consecutive ticks k, k+1 on which the operator held the robot):
+//   command_persist = P(command(k+1) = command(k))
+//   approach        = P(level down | follow, command towards the obstacle, level 1 or 2)
+//   approach_clear  = the same from level 3
+//   retreat         = P(level up | steering away, level < 3)
+//   retreat_command = P(level up | follow, a command away from the obstacle, level < 3)
+//   drift           = P(level down | follow, any other command, level 1 or 2)
+//   drift_clear     = the same from level 3
+//   bearing_change  = 4/3 P(bearing(k+1) != bearing(k) | both levels < 3)  (the model moves
+//                     to each of the 3 other bearings with bearing_change / 4)
+//   bump_towards, bump_other, bump_seize = P(the tick bumps | level 0, following a command
+//                     towards the obstacle / following any other / steering away)
+// joystick_accuracy is 1: the simulator reads the command exactly (ReadDriveDirection).
+struct SafetyCalibration {
+  double command_persist = 0, approach = 0, approach_clear = 0, retreat = 0, retreat_command = 0, drift = 0,
+         drift_clear = 0, bearing_change = 0, bump_towards = 0, bump_other = 0, bump_seize = 0;
+  long steps_towards = 0, steps_away = 0, steps_avoid = 0, steps_other = 0;
+  std::vector<std::string> Defines() const;
+};
+SafetyCalibration CalibrateSafety(const std::vector<MissionResult>& runs);
+
+/// Steers away at random (probability p per tick) when something is within the levels (< 3):
+/// the exploration policy whose logs show what steering away does.
+std::unique_ptr<SafetyPolicy> MakeRandomAvoidPolicy(uint64_t seed, double p = 0.5);
 
 }  // namespace victim_search

@@ -70,11 +70,17 @@ int main(int argc, char** argv) {
   if (calibrate) {
     // Teleoperation shows what each operator mode does; autonomy shows what seizing does.
     config.conditions.push_back({"autonomy", [] { return std::make_unique<AlwaysSeize>(); }});
+    // The safety initiative's model: teleoperation shows what following does, teleoperation with
+    // a safety initiative that steers away at random shows what steering away does.
+    config.conditions.push_back({"teleoperation+random-avoid", [] { return std::make_unique<AlwaysFollow>(); },
+                                 [] { return MakeRandomAvoidPolicy(0x5afe); }});
     config.mission.record_trajectory = true;
     const ExperimentResults results = RunExperiment(config);
-    std::vector<MissionResult> all;
+    std::vector<MissionResult> all, safety_runs;
     for (const auto& op : results.results) {
-      for (const auto& cell : op) all.insert(all.end(), cell.begin(), cell.end());
+      for (size_t c = 0; c < 2; ++c) all.insert(all.end(), op[c].begin(), op[c].end());
+      safety_runs.insert(safety_runs.end(), op[0].begin(), op[0].end());
+      safety_runs.insert(safety_runs.end(), op[2].begin(), op[2].end());
     }
     const Calibration c = Calibrate(all);
     fmt::print(stderr,
@@ -96,6 +102,13 @@ int main(int argc, char** argv) {
     }
     for (const std::string& d : c.LatentDefines()) latent += (latent.empty() ? "" : " ") + d;
     fmt::print("{}\n", latent);
+    // The safety initiative's model (models/safety_initiative.ipomdp).
+    const SafetyCalibration sc = CalibrateSafety(safety_runs);
+    fmt::print(stderr, "safety calibration: ticks towards {}, away {}, steering away {}, other {}\n", sc.steps_towards,
+               sc.steps_away, sc.steps_avoid, sc.steps_other);
+    std::string safety_flags;
+    for (const std::string& d : sc.Defines()) safety_flags += (safety_flags.empty() ? "" : " ") + d;
+    fmt::print("{}\n", safety_flags);
     return 0;
   }
   std::vector<std::string> names{policy_name};
@@ -126,6 +139,8 @@ int main(int argc, char** argv) {
   }
   if (safety) {
     const PolicyChoice* p = FindPolicy(names.front());
+    config.conditions.push_back(
+        {"teleop+safety", [] { return std::make_unique<AlwaysFollow>(); }, [] { return MakeCompiledSafetyPolicy(); }});
     config.conditions.push_back({"mi+safety", p->make, [] { return MakeCompiledSafetyPolicy(); }});
   }
   if (picture_run >= config.runs) picture_run = 0;
@@ -138,20 +153,23 @@ int main(int argc, char** argv) {
   const std::vector<OperatorTest> tests = TestVictimsFound(config, results);
   std::string table = FormatTable(config, results, tests);
   if (safety) {
-    table += "\nCollisions (ticks bumping into an obstacle) and safety takeovers per run:\n";
-    table += fmt::format("{:<14}{:<20}{:>12}{:>14}{:>14}\n", "operator", "condition", "bumps", "avoidances",
-                         "avoiding (s)");
+    table +=
+        "\nCollisions (ticks bumping into an obstacle; 'operator' while the operator held the robot, where the safety "
+        "initiative acts) and safety takeovers per run:\n";
+    table += fmt::format("{:<14}{:<20}{:>10}{:>10}{:>12}{:>14}\n", "operator", "condition", "bumps", "operator",
+                         "avoidances", "avoiding (s)");
     for (size_t o = 0; o < config.operators.size(); ++o) {
       for (size_t c = 0; c < config.conditions.size(); ++c) {
-        double bumps = 0, avoid = 0, avoid_time = 0;
+        double bumps = 0, operator_bumps = 0, avoid = 0, avoid_time = 0;
         for (const MissionResult& r : results.results[o][c]) {
           bumps += r.bumps;
+          operator_bumps += r.operator_bumps;
           avoid += r.avoidances;
           avoid_time += r.avoid_time;
         }
         const double n = static_cast<double>(config.runs);
-        table += fmt::format("{:<14}{:<20}{:>12.1f}{:>14.1f}{:>14.1f}\n", Name(config.operators[o]),
-                             config.conditions[c].name, bumps / n, avoid / n, avoid_time / n);
+        table += fmt::format("{:<14}{:<20}{:>10.1f}{:>10.1f}{:>12.1f}{:>14.1f}\n", Name(config.operators[o]),
+                             config.conditions[c].name, bumps / n, operator_bumps / n, avoid / n, avoid_time / n);
       }
     }
   }

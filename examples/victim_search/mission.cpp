@@ -36,7 +36,7 @@ void Mission::Sense() {
 
 bool Mission::Step() {
   if (time_ >= config_.mission_time - 1e-9 || result_.found() == result_.victims) return false;
-  const OperatorView view{state_.pose, time_, &found_, bumped_, seizing_};
+  const OperatorView view{state_.pose, time_, &found_, bumped_, seizing_, avoiding_};
   const DriveCommand human = op_.Command(view);
   human_.Push(human, state_.pose.theta);
   if (tick_ % ticks_per_decision_ == 0) {
@@ -63,19 +63,21 @@ bool Mission::Step() {
   // The safety initiative backs up an operator who keeps the search: z = {command, obstacle,
   // distance} every tick; seize = steer away from the obstacle.
   bool avoid = false;
-  if (!seizing_ && safety_) {
-    const SafetyObservation z =
-        EstimateSafety(human, state_.pose, world_.geo, map_, config_.robot, config_.safety);
-    avoid = safety_->Avoid(z);
+  SafetyObservation z;
+  if (!seizing_ && (safety_ || config_.record_trajectory)) {
+    z = EstimateSafety(human, state_.pose, world_.geo, map_, config_.robot, config_.safety);
+    avoid = safety_ && safety_->Avoid(z);
     if (avoid) {
       result_.avoidances += avoiding_ ? 0 : 1;
       result_.avoid_time += config_.dt;
-      command = AvoidCommand(state_.pose, z.obstacle, config_.robot, config_.safety);
+      command = AvoidCommand(human, z.obstacle, config_.robot, config_.safety);
     }
   }
   avoiding_ = avoid;
   bumped_ = StepRobot(world_, config_.robot, command, config_.dt, state_);
   result_.bumps += bumped_ ? 1 : 0;
+  result_.operator_bumps += bumped_ && !seizing_ ? 1 : 0;
+  if (!seizing_ && config_.record_trajectory) result_.safety_log.push_back({tick_, z, avoid, bumped_});
   if (seizing_) result_.seized_time += config_.dt;
   ++tick_;
   time_ = tick_ * config_.dt;

@@ -48,6 +48,15 @@ struct DecisionRecord {
   RobotAction a_r;
 };
 
+/// One tick on which the operator held the initiative (recorded with record_trajectory): the
+/// safety initiative's observation, whether it steered away, and whether the robot bumped.
+struct SafetyRecord {
+  long tick;
+  SafetyObservation z;
+  bool avoid;
+  bool bumped;
+};
+
 struct MissionResult {
   uint64_t seed = 0;
   std::vector<double> find_times;  // seconds, in order of finding
@@ -56,11 +65,13 @@ struct MissionResult {
   double seized_time = 0;          // seconds under robot control
   int decisions = 0;
   int bumps = 0;          // ticks on which the robot ran into an obstacle
+  int operator_bumps = 0;  // of them, while the operator held the initiative (safety may steer)
   int avoidances = 0;     // safety initiative: follow -> avoid switches (with a safety policy)
   double avoid_time = 0;  // seconds spent avoiding
   int victims = 0;
   std::vector<TrajectoryPoint> trajectory;   // when recorded
   std::vector<DecisionRecord> decision_log;  // when recorded
+  std::vector<SafetyRecord> safety_log;      // when recorded
   int found() const { return static_cast<int>(find_times.size()); }
 };
 

@@ -91,8 +91,13 @@ DriveCommand ExpertOperator::Command(const OperatorView& view) {
   const DistanceField& field = to_victim_[target_];
   if (to_goal < 1.5 || c < 0 || field.parent[c] < 0)
     return SteerTowards(robot_, view.pose, goal, 0.2, &turn_);
-  // Walk the shortest-path tree towards the victim for a 1.5 m lookahead.
-  for (int k = 0; k < 3 && field.parent[c] >= 0; ++k) c = field.parent[c];
+  // Walk the shortest-path tree towards the victim for a 1.5 m lookahead, which cuts corners
+  // (a bump slides the robot along them). When the safety initiative has just refused to drive
+  // into an obstacle, steer at the next cell of the path for a while instead: rounding the corner
+  // the way the path does rather than pushing at it again.
+  if (view.safety_override) careful_until_ = view.time + 3.0;
+  const int lookahead = view.time < careful_until_ ? 1 : 3;
+  for (int k = 0; k < lookahead && field.parent[c] >= 0; ++k) c = field.parent[c];
   return SteerTowards(robot_, view.pose, world_.geo.Center(c), robot_.cruise_speed, &turn_);
 }
 

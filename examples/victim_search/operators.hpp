@@ -29,6 +29,7 @@ struct OperatorView {
   const std::vector<uint8_t>* found = nullptr;
   bool bumped = false;
   bool robot_in_control = false;  // the robot holds the initiative (the operator is told)
+  bool safety_override = false;   // the safety initiative steered away last tick (the operator is told)
 };
 
 class Operator {
@@ -75,6 +76,7 @@ class ExpertOperator final : public Operator {
   double turn_ = 0;
   bool replan_ = false;
   bool driven_by_robot_ = false;
+  double careful_until_ = -1;  // after a safety override: follow the path cell by cell
 };
 
 class IntermediateOperator final : public Operator {

@@ -17,19 +17,27 @@ SafetyObservation EstimateSafety(DriveCommand command, const Pose& pose, const G
                                  const SafetyConfig& config) {
   SafetyObservation z;
   z.command = ReadDriveDirection(command, robot);
-  const int r = static_cast<int>(std::ceil(config.far / geo.resolution));
+  // Each obstacle cell blocks the square of (2 inflate + 1) cells around it; the clearance is the
+  // distance from the robot's centre to the closest such square.
+  const double half = (config.inflate_cells + 0.5) * geo.resolution;
+  const double range = std::max(config.far, config.bearing_range);
+  const int r = static_cast<int>(std::ceil((range + half) / geo.resolution)) + 1;
   const int cx = static_cast<int>(std::floor(pose.x / geo.resolution));
   const int cy = static_cast<int>(std::floor(pose.y / geo.resolution));
-  double best = config.far;
+  double best = range;
   double bearing = 0;
   for (int y = cy - r; y <= cy + r; ++y) {  // row-major: ties keep the first cell, deterministically
     for (int x = cx - r; x <= cx + r; ++x) {
       if (!geo.InBounds(x, y) || map[geo.Index(x, y)] != Occupancy::kOccupied) continue;
       const Vec2 c = geo.Center(geo.Index(x, y));
-      const double d = std::hypot(c.x - pose.x, c.y - pose.y);
+      // The closest point of the blocked square to the robot.
+      const Vec2 q{std::clamp(pose.x, c.x - half, c.x + half), std::clamp(pose.y, c.y - half, c.y + half)};
+      const double d = std::hypot(q.x - pose.x, q.y - pose.y);
       if (d >= best) continue;
       best = d;
-      bearing = std::remainder(std::atan2(c.y - pose.y, c.x - pose.x) - pose.theta, 2 * kPi);
+      // Inside the square (clearance 0) the direction to its centre stands for the obstacle's.
+      const Vec2 to = d > 1e-9 ? q : c;
+      bearing = std::remainder(std::atan2(to.y - pose.y, to.x - pose.x) - pose.theta, 2 * kPi);
     }
   }
   z.distance = best < config.contact ? 0 : best < config.near ? 1 : best < config.far ? 2 : 3;
@@ -41,21 +49,19 @@ SafetyObservation EstimateSafety(DriveCommand command, const Pose& pose, const G
   return z;
 }
 
-DriveCommand AvoidCommand(const Pose& pose, ObstacleBearing obstacle, const RobotConfig& robot,
+DriveCommand AvoidCommand(DriveCommand operator_command, ObstacleBearing obstacle, const RobotConfig& robot,
                           const SafetyConfig& config) {
-  // Away from the obstacle: back off from one ahead, drive on from one behind, turn away from
-  // one at the side while creeping forward.
+  const double w = std::clamp(operator_command.w, -robot.max_turn, robot.max_turn);
   switch (obstacle) {
     case ObstacleBearing::kAhead:
-      return {-config.avoid_speed, 0.0};
+      return {-config.avoid_speed, w};
     case ObstacleBearing::kBehind:
-      return {config.avoid_speed, 0.0};
+      return {config.avoid_speed, w};
     case ObstacleBearing::kLeftSide:
       return {config.avoid_speed * 0.5, -robot.max_turn * 0.5};
     case ObstacleBearing::kRightSide:
       break;
   }
-  (void)pose;
   return {config.avoid_speed * 0.5, robot.max_turn * 0.5};
 }
 

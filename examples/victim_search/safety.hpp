@@ -24,26 +24,35 @@ struct SafetyObservation {
 };
 
 struct SafetyConfig {
-  // Distance levels, from the model's own step: safety_initiative.ipomdp moves one level per
-  // step with probability `approach` = 0.8 when driving at the obstacle, and a step here is one
-  // 0.2 s tick at the 0.5 m/s cruise speed, so a level is 0.5 * 0.2 / 0.8 = 0.125 m. Contact
-  // (level 0): the nearest obstacle cell's centre within 0.7 m of the robot's centre (the robot
-  // is 0.5 m wide, cells 0.5 m; it bumps at 0.5-0.7 m). Levels 1 and 2 are the next 0.125 m
-  // each; beyond (or nothing on the map) is 3, clear.
-  double contact = 0.7, near = 0.825, far = 0.95;
+  // The distance levels measure the robot's clearance: how far its centre is from the nearest
+  // cell it cannot enter, i.e. a known obstacle (laser map) grown by `inflate_cells` as the
+  // world grows the true one (the robot is 0.5 m wide). A tick's move into such a cell is a
+  // bump, so clearance 0 is contact. Level 0 (contact) below `contact`: one 0.2 s tick at the
+  // 0.5 m/s cruise speed can bump; levels 1 and 2 below `near` and `far`; beyond is 3, clear.
+  // (Distances to obstacle cells' centres, as before, never came below 0.75 m, the nearest a
+  // robot centre gets to one, so level 0 was never observed.)
+  double contact = 0.1, near = 0.25, far = 0.5;
+  // The bearing is of the closest blocked cell within this clearance, also when it is clear
+  // (level 3), so that "towards" means something before the robot is close; ahead when none.
+  double bearing_range = 2.0;
+  int inflate_cells = 1;
   double avoid_speed = 0.3;  // m/s when steering away
 };
 
 /// The joystick's dominant push (forward/backward against left/right, relative to the limits).
 DriveDirection ReadDriveDirection(DriveCommand command, const RobotConfig& robot);
 
-/// The nearest obstacle on the laser map and its distance level.
+/// The nearest cell the robot cannot enter (a known obstacle, grown by config.inflate_cells) on the
+/// laser map: the bearing of its closest point and the clearance level.
 SafetyObservation EstimateSafety(DriveCommand command, const Pose& pose, const GridGeometry& geo,
                                  const std::vector<Occupancy>& map, const RobotConfig& robot,
                                  const SafetyConfig& config);
 
-/// Seize = steer away from the obstacle: head for the point opposite its bearing.
-DriveCommand AvoidCommand(const Pose& pose, ObstacleBearing obstacle, const RobotConfig& robot,
+/// Seize = steer away from the obstacle: back off from one ahead and drive on from one behind,
+/// keeping the operator's turn (turning moves no closer, and lets an operator who is rounding a
+/// corner finish the turn instead of being pushed back into the same approach), or turn away
+/// from one at the side while creeping forward.
+DriveCommand AvoidCommand(DriveCommand operator_command, ObstacleBearing obstacle, const RobotConfig& robot,
                           const SafetyConfig& config);
 
 class SafetyPolicy {

@@ -6,6 +6,7 @@
 
 #include "mission.hpp"
 #include "policy_registry.hpp"
+#include "safety.hpp"
 #include "victim_search.hpp"  // generated into the build tree (namespace vs_policy_paper)
 
 namespace victim_search {
@@ -139,6 +140,43 @@ TEST(LatentTypePolicy, InSimulatedMissionsSeizesMostFromTheNoviceAndLeastFromThe
   EXPECT_GT(seized[0], seized[1]);
   EXPECT_GT(seized[1], seized[2]);
   EXPECT_LT(seized[2], 0.25 * total);  // the expert mostly heads for its next victim
+}
+
+// The safety initiative (models/safety_initiative.ipomdp, calibrated, safety.hpp): what its
+// compiled policy does, and that it does its job in the simulator.
+TEST(SafetyInitiative, StepsInOnlyWhenTheCommandHeadsIntoANearObstacle) {
+  std::unique_ptr<SafetyPolicy> p = MakeCompiledSafetyPolicy();
+  const auto avoid = [&](DriveDirection d, ObstacleBearing b, int level) {
+    p->Reset();
+    return p->Avoid({d, b, level});
+  };
+  using D = DriveDirection;
+  using B = ObstacleBearing;
+  EXPECT_TRUE(avoid(D::kForward, B::kAhead, 1));  // driving at rubble within 0.25 m
+  EXPECT_TRUE(avoid(D::kForward, B::kAhead, 0));
+  EXPECT_TRUE(avoid(D::kBackward, B::kBehind, 1));
+  EXPECT_FALSE(avoid(D::kForward, B::kAhead, 3));      // not yet close
+  EXPECT_FALSE(avoid(D::kForward, B::kLeftSide, 1));   // passing along a wall
+  EXPECT_FALSE(avoid(D::kBackward, B::kAhead, 0));     // already backing off
+  EXPECT_FALSE(avoid(D::kForward, B::kBehind, 1));     // driving away
+}
+
+TEST(SafetyInitiative, PreventsTheOperatorsCollisionsWithoutStoppingTheExpert) {
+  MissionConfig m;
+  m.mission_time = 200;
+  int bumps[2] = {0, 0}, expert_found[2] = {0, 0};
+  for (int with = 0; with < 2; ++with) {
+    for (uint64_t seed = 5000; seed < 5003; ++seed) {
+      AlwaysFollow teleoperation;
+      std::unique_ptr<SafetyPolicy> safety = with ? MakeCompiledSafetyPolicy() : nullptr;
+      bumps[with] += RunMission(m, OperatorKind::kNovice, teleoperation, seed, {}, safety.get()).operator_bumps;
+      if (safety) safety->Reset();
+      expert_found[with] += RunMission(m, OperatorKind::kExpert, teleoperation, seed, {}, safety.get()).found();
+    }
+  }
+  EXPECT_GT(bumps[0], 30);  // the novice drives into rubble (62 times per 600 s in the experiment)
+  EXPECT_LT(bumps[1], bumps[0] / 5) << bumps[0] << " without, " << bumps[1] << " with";
+  EXPECT_GE(expert_found[1], expert_found[0] - 2) << expert_found[0] << " without";  // 3 x 200 s
 }
 
 }  // namespace

@@ -376,28 +376,58 @@ TEST(Safety, DriveDirectionIsTheDominantStickPush) {
   EXPECT_EQ(ReadDriveDirection({0.2, -Deg(100)}, r), DriveDirection::kRight);
 }
 
-TEST(Safety, NearestObstacleBearingAndLevel) {
+TEST(Safety, ClearanceLevelAndBearingOfTheNearestBlockedCell) {
+  // Levels are the clearance to the nearest cell the robot's centre cannot enter: a known
+  // obstacle grown by one cell (as the world grows the true ones), i.e. a 1.5 m square around an
+  // obstacle cell's centre. < 0.1 m contact, < 0.25, < 0.5, else clear.
   const GridGeometry geo{20, 20, 0.5};
-  std::vector<Occupancy> map(geo.size(), Occupancy::kFree);
-  const Pose pose{5.25, 5.25, 0.0};  // a cell centre, facing +x
   const RobotConfig r;
-  const SafetyConfig c;  // levels: < 0.7 contact, < 0.825, < 0.95, else clear
-  EXPECT_EQ(EstimateSafety({}, pose, geo, map, r, c).distance, 3);  // nothing on the map
-  map[geo.Index(12, 11)] = Occupancy::kOccupied;                    // centre (6.25, 5.75): 1.12 m
-  EXPECT_EQ(EstimateSafety({}, pose, geo, map, r, c).distance, 3);
-  map[geo.Index(10, 12)] = Occupancy::kOccupied;  // centre (5.25, 6.25): 1.0 m to the left
-  EXPECT_EQ(EstimateSafety({}, pose, geo, map, r, c).distance, 3);
-  map[geo.Index(11, 11)] = Occupancy::kOccupied;  // centre (5.75, 5.75): 0.707 m, 45 deg left
-  SafetyObservation z = EstimateSafety({}, pose, geo, map, r, c);
-  EXPECT_EQ(z.distance, 1);
-  EXPECT_EQ(z.obstacle, ObstacleBearing::kAhead);  // 45 deg is still ahead (|b| <= 45)
-  map[geo.Index(9, 10)] = Occupancy::kOccupied;    // centre (4.75, 5.25): 0.5 m behind
-  z = EstimateSafety({-0.3, 0.0}, pose, geo, map, r, c);
+  const SafetyConfig c;
+  const Pose pose{5.25, 5.25, 0.0};  // the centre of cell (10, 10), facing +x
+  const auto at = [&](std::vector<std::pair<int, int>> cells, Pose p = {5.25, 5.25, 0.0}, DriveCommand u = {}) {
+    std::vector<Occupancy> map(geo.size(), Occupancy::kFree);
+    for (auto [x, y] : cells) map[geo.Index(x, y)] = Occupancy::kOccupied;
+    return EstimateSafety(u, p, geo, map, r, c);
+  };
+  EXPECT_EQ(at({}).distance, 3);  // nothing on the map
+  // Cell (13, 10), centre x = 6.75: its square starts at 6.0, 0.75 m ahead: clear, but ahead.
+  EXPECT_EQ(at({{13, 10}}).distance, 3);
+  EXPECT_EQ(at({{13, 10}}).obstacle, ObstacleBearing::kAhead);
+  // Cell (12, 10): the square starts at 5.5, 0.25 m ahead: level 2 (not < 0.25).
+  EXPECT_EQ(at({{12, 10}}).distance, 2);
+  // 0.1 m closer: 0.15 m, level 1; 0.2 m closer: 0.05 m, contact.
+  EXPECT_EQ(at({{12, 10}}, {5.35, 5.25, 0.0}).distance, 1);
+  EXPECT_EQ(at({{12, 10}}, {5.45, 5.25, 0.0}).distance, 0);
+  // Cell (11, 10), the next cell: the robot's centre is inside its square: contact, ahead.
+  SafetyObservation z = at({{11, 10}}, pose, {0.5, 0.0});
   EXPECT_EQ(z.distance, 0);
+  EXPECT_EQ(z.obstacle, ObstacleBearing::kAhead);
+  EXPECT_EQ(z.command, DriveDirection::kForward);
+  // Behind: cell (8, 10), square up to x = 5.0: 0.25 m behind.
+  z = at({{8, 10}}, pose, {-0.3, 0.0});
+  EXPECT_EQ(z.distance, 2);
   EXPECT_EQ(z.obstacle, ObstacleBearing::kBehind);
   EXPECT_EQ(z.command, DriveDirection::kBackward);
-  const Pose facing_up{5.25, 5.25, Deg(90)};  // facing +y, the obstacle at -x is on the left
-  EXPECT_EQ(EstimateSafety({}, facing_up, geo, map, r, c).obstacle, ObstacleBearing::kLeftSide);
+  // Facing +y, the obstacle at +x is on the right.
+  EXPECT_EQ(at({{12, 10}}, {5.25, 5.25, Deg(90)}).obstacle, ObstacleBearing::kRightSide);
+  // Cell (12, 13): the closest point of its square is (5.5, 6.0), 0.79 m at 72 degrees left.
+  z = at({{12, 13}});
+  EXPECT_EQ(z.distance, 3);
+  EXPECT_EQ(z.obstacle, ObstacleBearing::kLeftSide);
+  // The nearest counts: with (12, 13) and (8, 10) the one behind (0.25 m) wins.
+  EXPECT_EQ(at({{12, 13}, {8, 10}}).obstacle, ObstacleBearing::kBehind);
+}
+
+TEST(Safety, AvoidingKeepsTheOperatorsTurnAndBacksOff) {
+  const RobotConfig r;
+  const SafetyConfig c;
+  const DriveCommand op{0.5, 0.4};
+  const DriveCommand ahead = AvoidCommand(op, ObstacleBearing::kAhead, r, c);
+  EXPECT_LT(ahead.v, 0.0);
+  EXPECT_DOUBLE_EQ(ahead.w, 0.4);
+  EXPECT_GT(AvoidCommand(op, ObstacleBearing::kBehind, r, c).v, 0.0);
+  EXPECT_LT(AvoidCommand(op, ObstacleBearing::kLeftSide, r, c).w, 0.0);  // turns away, right
+  EXPECT_GT(AvoidCommand(op, ObstacleBearing::kRightSide, r, c).w, 0.0);
 }
 
 TEST(Safety, MissionConsultsTheSafetyPolicyOnlyWhileFollowing) {
