@@ -255,6 +255,25 @@ TEST(ResourceLimits, TimeLimitStopsALongIpoptIteration) {
   ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
 }
 
+// search_and_safety (1920 states, 1920 observations) is where single steps are long: one sweep
+// of the FIB upper bound (every point-based solver's initialization), one LP of bounded policy
+// iteration, the NLP's structure. Before they polled the limit: sarsop 5.9 s, bpi and nlp over
+// 40 s at a 2-s limit. Not yet the exact solvers: their first backup (15 s) does not poll it
+// (enum 10 s, witness 45 s, incprune 8.4 s at a 1-s limit; solve/exact, not covered here).
+TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
+  const fs::path dir = TempDir("timelimit_huge");
+  for (const std::string solver : {"sarsop", "bpi", "nlp"}) {
+    SCOPED_TRACE(solver);
+    fs::remove(dir / "out.json");
+    RunResult r = RunIpomdpc({"solve", kSource + "/models/search_and_safety.ipomdp", "--solver", solver,
+                              "--time-limit", "1", "-o", "out"},
+                             dir);
+    ExpectStopsWithin(r, 1.0, "solve search_and_safety --solver " + solver + " --time-limit 1");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
+  }
+}
+
 // The same limit bounds the whole `compile`: the solver stops early enough for extraction,
 // minimization, exact evaluation and emission, which themselves stop at the limit (a large graph
 // is then emitted without a certified value, with a warning). Every solver, hallway's

@@ -48,8 +48,8 @@ struct NodeLp {
   bool ok = false;
 };
 
-NodeLp ImproveNode(const ir::Model& m, const Eigen::MatrixXd& V, const std::vector<Eigen::MatrixXd>& G,
-                   int n) {
+NodeLp ImproveNode(const ir::Model& m, const Eigen::MatrixXd& V, const std::vector<Eigen::MatrixXd>& G, int n,
+                   const StopControl& stop) {
   const int S = m.num_states(), A = m.num_actions(), Z = m.num_observations();
   const int N = static_cast<int>(V.rows());
   Lp lp;
@@ -92,7 +92,7 @@ NodeLp ImproveNode(const ir::Model& m, const Eigen::MatrixXd& V, const std::vect
         lp.EndColumn();
       }
     }
-  LpSolution sol = SolveLp(lp);
+  LpSolution sol = SolveLp(lp, &stop);
   NodeLp out;
   if (!sol.optimal) return out;
   out.ok = true;
@@ -198,7 +198,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     bool any = false;
     StochasticController next = c;
     for (int n = 0; n < c.num_nodes && !bpi_stop.ShouldStop(); ++n) {
-      NodeLp r = ImproveNode(m, V, G, n);
+      NodeLp r = ImproveNode(m, V, G, n, bpi_stop);
       if (!r.ok) continue;
       tangents.push_back(r.tangent);
       if (r.eps <= 1e-9 * scale) continue;
@@ -224,7 +224,9 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     if (!ev2) return ev2.take_error();
     auto G2 = SuccessorValues(m, ev2->V);
     std::vector<Eigen::VectorXd> beliefs = ReachableBeliefs(m, Determinize(c), 4, 64);
+    // Polled: with many observations (search_and_safety: 1920) these backups take seconds.
     for (const auto& t : tangents) {
+      if (bpi_stop.ShouldStop()) break;
       beliefs.push_back(t);
       for (int a = 0; a < A; ++a) {
         Eigen::VectorXd pred = policy::Predict(m, t, a);
@@ -246,6 +248,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     };
     std::vector<Cand> cands;
     for (const auto& b : beliefs) {
+      if (bpi_stop.ShouldStop()) break;
       Backup bk = BackupAt(m, G2, b);
       const double gain = bk.value - (ev2->V * b).maxCoeff();
       if (gain > 1e-7 * scale) cands.push_back({gain, bk.action, bk.next});
@@ -267,10 +270,19 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
   c.start = BestNodeAt(ev->V, m.start);
   res.stochastic_value = ev->V.row(c.start).dot(m.start);
   res.stochastic = c;
-  res.deterministic = Grow(m, Polish(m, Determinize(c), stop), max_nodes, stop);
+  if (stop.ShouldStop()) {
+    // Past the limit (or Ctrl-C) already: the rounded controller as it is, evaluated once.
+    res.deterministic = Determinize(c);
+  } else {
+    res.deterministic = Grow(m, Polish(m, Determinize(c), stop), max_nodes, stop);
+  }
   auto dev = policy::Evaluate(m, res.deterministic);
   if (!dev) return dev.take_error();
-  res.deterministic_value = dev->value_at_start;
+  res.deterministic.start = BestNodeAt(dev->V, m.start);
+  res.deterministic.values.clear();
+  for (int n = 0; n < res.deterministic.num_nodes(); ++n)
+    res.deterministic.values.push_back(dev->V.row(n).transpose());
+  res.deterministic_value = dev->V.row(res.deterministic.start).dot(m.start);
   return res;
 }
 

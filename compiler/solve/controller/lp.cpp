@@ -1,11 +1,27 @@
 #include "solve/controller/lp.hpp"
 
+#include <ClpEventHandler.hpp>
 #include <ClpSimplex.hpp>
 #include <cmath>
 
 namespace ipomdpc::solve::controller {
 
-LpSolution SolveLp(const Lp& lp) {
+namespace {
+
+// Stops the simplex at the end of an iteration once `stop` says so (status 5, not optimal).
+class StopHandler : public ClpEventHandler {
+ public:
+  explicit StopHandler(const StopControl* stop) : stop_(stop) {}
+  int event(Event e) override { return e == endOfIteration && stop_->ShouldStop() ? 0 : -1; }
+  ClpEventHandler* clone() const override { return new StopHandler(*this); }
+
+ private:
+  const StopControl* stop_;
+};
+
+}  // namespace
+
+LpSolution SolveLp(const Lp& lp, const StopControl* stop) {
   auto finite = [](std::vector<double> v) {
     for (double& x : v)
       if (std::isinf(x)) x = x > 0 ? COIN_DBL_MAX : -COIN_DBL_MAX;
@@ -19,10 +35,15 @@ LpSolution SolveLp(const Lp& lp) {
   clp.loadProblem(lp.cols, lp.rows, starts.data(), lp.index.data(), lp.value.data(), col_lo.data(),
                   col_hi.data(), obj.data(), row_lo.data(), row_hi.data());
   clp.setOptimizationDirection(-1);  // maximize
+  if (stop) {
+    StopHandler handler(stop);
+    clp.passInEventHandler(&handler);  // Clp keeps a clone
+  }
   clp.dual();
   LpSolution sol;
   sol.optimal = clp.isProvenOptimal();
-  if (!sol.optimal) {
+  if (stop && stop->ShouldStop()) sol.optimal = false;  // cut, or about to be: not trusted
+  if (!sol.optimal && !(stop && stop->ShouldStop())) {
     clp.primal();
     sol.optimal = clp.isProvenOptimal();
   }

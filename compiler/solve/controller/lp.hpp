@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "solve/stop.hpp"
+
 namespace ipomdpc::solve::controller {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -30,6 +32,9 @@ struct LpSolution {
   std::vector<double> row_dual;  ///< shadow prices of the rows (maximization sense)
 };
 
-LpSolution SolveLp(const Lp& lp);
+/// With `stop`, the simplex polls it every iteration and gives up (optimal = false) once it says
+/// stop: one LP of bounded policy iteration on search_and_safety (1920 states and observations)
+/// runs for tens of seconds.
+LpSolution SolveLp(const Lp& lp, const StopControl* stop = nullptr);
 
 }  // namespace ipomdpc::solve::controller

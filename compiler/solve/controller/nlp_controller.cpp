@@ -502,7 +502,9 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
   if (m.discount >= 1.0) return diag::Error("nlp needs a discount below 1");
   const int N = std::max(1, opts.max_nodes.value_or(4));
   const int S = m.num_states(), A = m.num_actions(), Z = m.num_observations();
-  Structure st = Analyze(m, N);
+  // The NLP's sparsity structure, built on the first restart (for 1920 states and observations
+  // it takes seconds and 0.5 GB: not worth building when the limit has already passed).
+  std::optional<Structure> st;
   Progress progress(opts.progress);
   NlpResult best;
   best.deterministic_value = -std::numeric_limits<double>::infinity();
@@ -570,7 +572,8 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
             x0[static_cast<size_t>(N) * S + static_cast<size_t>(N) * A + c0.EtaIndex(q, a, z, q2)] =
                 c0.Psi(q, a) * c0.Eta(q, a, z, q2);
       }
-    Ipopt::SmartPtr<ControllerNlp> nlp = new ControllerNlp(m, st, x0, stop);
+    if (!st) st = Analyze(m, N);
+    Ipopt::SmartPtr<ControllerNlp> nlp = new ControllerNlp(m, *st, x0, stop);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");
@@ -638,10 +641,13 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
   }
   if (warm_start && warm_start->num_nodes() > 0 && warm_start->num_nodes() <= N) {
     // The warm start itself competes, so the result is never worse than it.
-    policy::PolicyGraph g = Polish(m, *warm_start, stop);
+    // Past the limit: the warm start as it is (Polish would evaluate it once more first).
+    policy::PolicyGraph g = stop.ShouldStop() ? *warm_start : Polish(m, *warm_start, stop);
     auto dev = policy::Evaluate(m, g);
     if (dev && dev->value_at_start > best.deterministic_value) {
       best.deterministic_value = dev->value_at_start;
+      g.values.clear();
+      for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(dev->V.row(n).transpose());
       best.deterministic = g;
       best.from_warm_start = true;
     }
