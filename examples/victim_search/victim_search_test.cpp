@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "calibration.hpp"
 #include "estimators.hpp"
 #include "experiment.hpp"
 #include "frontier.hpp"
@@ -428,6 +429,30 @@ TEST(Safety, AvoidingKeepsTheOperatorsTurnAndBacksOff) {
   EXPECT_GT(AvoidCommand(op, ObstacleBearing::kBehind, r, c).v, 0.0);
   EXPECT_LT(AvoidCommand(op, ObstacleBearing::kLeftSide, r, c).w, 0.0);  // turns away, right
   EXPECT_GT(AvoidCommand(op, ObstacleBearing::kRightSide, r, c).w, 0.0);
+}
+
+TEST(Safety, CalibrationCountsConsecutiveOperatorTicks) {
+  using D = DriveDirection;
+  using B = ObstacleBearing;
+  MissionResult r;
+  // tick, {command, bearing, level}, avoid, bumped
+  r.safety_log = {{0, {D::kForward, B::kAhead, 1}, false, false},    // towards, near: falls to 0
+                  {1, {D::kForward, B::kAhead, 0}, false, true},     // contact, towards: bumps
+                  {2, {D::kForward, B::kAhead, 0}, true, false},     // steering away: rises to 1
+                  {3, {D::kForward, B::kLeftSide, 1}, false, false},  // the search initiative drives
+                  {5, {D::kForward, B::kLeftSide, 1}, false, false},  // other, near: stays
+                  {6, {D::kLeft, B::kLeftSide, 1}, false, false}};
+  const SafetyCalibration c = CalibrateSafety({r});
+  EXPECT_DOUBLE_EQ(c.command_persist, 3.0 / 4);  // pairs (0,1) (1,2) (2,3) (5,6); not (3,5)
+  EXPECT_DOUBLE_EQ(c.approach, 1.0);
+  EXPECT_DOUBLE_EQ(c.retreat, 1.0);
+  EXPECT_DOUBLE_EQ(c.drift, 0.0);
+  EXPECT_EQ(c.steps_towards, 1);
+  EXPECT_EQ(c.steps_avoid, 1);
+  EXPECT_EQ(c.steps_other, 1);
+  EXPECT_DOUBLE_EQ(c.bump_towards, 1.0);
+  EXPECT_DOUBLE_EQ(c.bump_seize, 0.0);
+  EXPECT_DOUBLE_EQ(c.bearing_change, 4.0 / 3 * (1.0 / 4));  // ahead -> left side once in 4 pairs
 }
 
 TEST(Safety, MissionConsultsTheSafetyPolicyOnlyWhileFollowing) {
