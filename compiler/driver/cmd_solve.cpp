@@ -105,6 +105,10 @@ int Run(SolveCommand& c) {
       j["policy_graph_extracted_nodes"] = cert->extracted_nodes;
       j["certified_value"] = cert->certified_value ? nlohmann::ordered_json(sense * *cert->certified_value)
                                                    : nlohmann::ordered_json(nullptr);
+      if (cert->value_bounds) {  // evaluation cut by the limit: bounds on the certified value
+        const double a = sense * cert->value_bounds->first, b = sense * cert->value_bounds->second;
+        j["certified_value_bounds"] = {std::min(a, b), std::max(a, b)};
+      }
       if (cert->certified_value) {
         // Gaps in the maximization sense (>= 0 when the solver's claims hold).
         j["value_at_start_minus_certified"] = r.value_function.ValueAt(m.start) - *cert->certified_value;
@@ -135,6 +139,11 @@ int Run(SolveCommand& c) {
                   cert->extracted_nodes);
       if (cert->certified_value)
         std::printf("certified value: %s\n", ir::FormatDouble(sense * *cert->certified_value).c_str());
+      if (cert->value_bounds) {
+        const double a = sense * cert->value_bounds->first, b = sense * cert->value_bounds->second;
+        std::printf("certified value: in [%s, %s] (evaluation cut by the limit)\n",
+                    ir::FormatDouble(std::min(a, b)).c_str(), ir::FormatDouble(std::max(a, b)).c_str());
+      }
       if (cert->value_lost)
         std::printf("merge:           tolerance %s, %d -> %d nodes, value lost %s\n",
                     ir::FormatDouble(c.merge_tolerance).c_str(), cert->minimized_nodes, cert->graph.num_nodes(),

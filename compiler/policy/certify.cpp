@@ -38,8 +38,20 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
     }
   }
 
-  auto ev = Evaluate(m, out.graph, opts.eval);
-  if (ev) {
+  EvaluateOptions eo = opts.eval;
+  eo.bound_when_cut = true;
+  auto ev = Evaluate(m, out.graph, eo);
+  auto sense = [&](double v) { return ir::FormatDouble(m.values == ir::Values::kCost ? -v : v); };
+  if (ev && ev->error_bound > 0) {
+    // Cut: no certified value, but bounds on it (the values handed on are the extraction's).
+    const double lo = ev->value_at_start - ev->error_bound, hi = ev->value_at_start + ev->error_bound;
+    out.value_bounds = {lo, hi};
+    const bool cost = m.values == ir::Values::kCost;
+    out.notes += std::string("ipomdpc: warning: the policy graph's exact evaluation was cut by ") +
+                 (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                 "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
+                 ", " + sense(cost ? lo : hi) + "]\n";
+  } else if (ev) {
     out.certified_value = ev->value_at_start;
     // Unmerged, the values are already exact (extraction's, of an equivalent graph): kept as they
     // are, so the emitted bytes do not depend on a second LU's rounding.
@@ -50,7 +62,6 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
   }
   if (out.value_before_merge && out.certified_value) {
     out.value_lost = *out.value_before_merge - *out.certified_value;
-    auto sense = [&](double v) { return ir::FormatDouble(m.values == ir::Values::kCost ? -v : v); };
     out.notes += "ipomdpc: note: --merge-tolerance " + ir::FormatDouble(*opts.merge_tolerance) + ": " +
                  std::to_string(out.minimized_nodes) + " -> " + std::to_string(out.graph.num_nodes()) +
                  " nodes, certified value " + sense(*out.value_before_merge) + " -> " +

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
@@ -33,6 +34,10 @@ struct Certified {
   /// Exact value of `graph` at the start belief (maximization sense, as ir::Model's rewards);
   /// unset when evaluation failed (the reason is in `notes`).
   std::optional<double> certified_value;
+  /// When the exact evaluation was cut by the time limit (or Ctrl-C) after at least one
+  /// value-iteration sweep: bounds [lower, upper] on the graph's value at the start belief
+  /// (maximization sense; Evaluation::error_bound), with certified_value unset.
+  std::optional<std::pair<double, double>> value_bounds;
   /// With a merge tolerance: the exact minimized graph's value, and that minus certified_value
   /// (positive when merging lost value; may be negative: a merged graph can be better).
   std::optional<double> value_before_merge;

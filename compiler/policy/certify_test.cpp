@@ -43,6 +43,28 @@ TEST(Certify, MinimizesARedundantTigerGraphToFiveNodesWithPomdpSolvesValue) {
   EXPECT_EQ(c->notes, "");
 }
 
+// An evaluation cut short (a deadline; here max_iterations, deterministically) gives no certified
+// value but bounds that bracket it (the uncut Certify's value, 19.371368), and a warning naming
+// them.
+TEST(Certify, CutEvaluationGivesBoundsInsteadOfAValue) {
+  auto m = testing::Tiger95();
+  auto full = Certify(m, RedundantTigerValueFunction(m));
+  ASSERT_TRUE(full.ok() && full->certified_value);
+  CertifyOptions o;
+  o.eval.iterative = true;
+  o.eval.max_iterations = 50;
+  auto c = Certify(m, RedundantTigerValueFunction(m), o);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_FALSE(c->certified_value.has_value());
+  ASSERT_TRUE(c->value_bounds.has_value());
+  EXPECT_LE(c->value_bounds->first, *full->certified_value);
+  EXPECT_GE(c->value_bounds->second, *full->certified_value);
+  EXPECT_LT(c->value_bounds->second - c->value_bounds->first, 100.0);  // 0.95^50: not vacuous
+  EXPECT_NE(c->notes.find("no certified value, but its value at the start belief lies in ["),
+            std::string::npos)
+      << c->notes;
+}
+
 TEST(Certify, MergeToleranceReportsTheExactLoss) {
   auto m = testing::Tiger95();
   auto vf = RedundantTigerValueFunction(m);

@@ -75,21 +75,33 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
                        (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") + " " + where);
   };
   const bool budgeted = stop && (stop->HasDeadline() || solve::StopControl::Interrupted());
+  double error_bound = 0;
   if (horizon) {
     x = Eigen::VectorXd::Zero(dim);
     for (int h = 0; h < *horizon; ++h) {
-      if (stop && stop->ShouldStop()) return stopped(("at step " + std::to_string(h) + " of " + std::to_string(*horizon)).c_str());
+      if (stop && stop->ShouldStop())
+        return stopped(("at step " + std::to_string(h) + " of " + std::to_string(*horizon)).c_str());
       x = sys.R + gamma * (sys.P * x);
     }
   } else if (opts.iterative || (budgeted && dim > kDirectMaxDim)) {
     x = sys.R;
     const double factor = gamma / (1.0 - gamma);
-    for (int it = 0; it < 10000000; ++it) {
-      if (stop && stop->ShouldStop()) return stopped(("after " + std::to_string(it) + " iterations").c_str());
+    double bound = -1;  // error bound of x (-1: no sweep yet)
+    for (int64_t it = 0;; ++it) {
+      const bool stop_now = stop && stop->ShouldStop();
+      if (stop_now || it >= opts.max_iterations) {
+        if (opts.bound_when_cut && bound >= 0) {
+          error_bound = bound;
+          break;
+        }
+        if (stop_now) return stopped(("after " + std::to_string(it) + " iterations").c_str());
+        break;  // as before: the last iterate (10^7 sweeps by default)
+      }
       Eigen::VectorXd y = sys.R + gamma * (sys.P * x);
       const double delta = (y - x).lpNorm<Eigen::Infinity>();
       x.swap(y);
-      if (factor * delta <= opts.tolerance) break;
+      bound = factor * delta;
+      if (bound <= opts.tolerance) break;
     }
   } else {
     ColSparse A(dim, dim);
@@ -108,6 +120,7 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
       return diag::Error("exact policy evaluation: the sparse LU solve failed");
   }
   Evaluation ev;
+  ev.error_bound = error_bound;
   if (!horizon) {
     ev.residual = (x - gamma * (sys.P * x) - sys.R).lpNorm<Eigen::Infinity>();
   } else {

@@ -20,6 +20,11 @@ struct Evaluation {
   Eigen::MatrixXd V;          ///< nodes x states
   double value_at_start = 0;  ///< V(start node) . b0
   double residual = 0;        ///< max |(I - gamma T_pi) V - R_pi| of the solution found
+  /// 0 when the evaluation finished (LU, or value iteration to the tolerance). A value iteration
+  /// cut short (EvaluateOptions::bound_when_cut) returns its last iterate with the bound
+  /// gamma / (1 - gamma) * ||V_k - V_{k-1}||_inf on the max-norm error of every V(n, s), so
+  /// value_at_start +- error_bound brackets the graph's exact value.
+  double error_bound = 0;
 };
 
 struct EvaluateOptions {
@@ -33,6 +38,11 @@ struct EvaluateOptions {
   /// iteration (and every finite-horizon step) polls it; past it, Evaluate fails with an error
   /// saying so. Small systems always use the LU (milliseconds).
   const solve::StopControl* stop = nullptr;
+  /// Iterative only: at most this many value-iteration sweeps.
+  int64_t max_iterations = 10000000;
+  /// When the value iteration is cut (stop, or max_iterations) after at least one sweep, return
+  /// its iterate with Evaluation::error_bound instead of failing.
+  bool bound_when_cut = false;
 };
 
 /// Unknowns (nodes x states) up to which the LU is used even under a deadline.

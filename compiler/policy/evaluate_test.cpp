@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "policy/minimize.hpp"
 #include "policy/test_models.hpp"
 
@@ -58,6 +61,38 @@ TEST(Evaluate, IterativeAgreesWithLu) {
   auto b = Evaluate(m, ListenOnceThenOpen(), it);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_NEAR(a->value_at_start, b->value_at_start, 1e-8);
+}
+
+// A value iteration cut after k sweeps (here by max_iterations, as a deadline would) returns its
+// iterate with the bound gamma/(1-gamma) ||V_k - V_{k-1}||: every exact V(n, s) (LU) lies within
+// it, and it shrinks with k. Without bound_when_cut the cut iterate is returned as before.
+TEST(Evaluate, CutValueIterationBracketsTheExactValues) {
+  auto m = testing::Tiger95();
+  auto exact = Evaluate(m, ListenOnceThenOpen());
+  ASSERT_TRUE(exact.ok());
+  double previous = std::numeric_limits<double>::infinity();
+  for (int k : {1, 5, 20, 100}) {
+    SCOPED_TRACE(k);
+    EvaluateOptions cut;
+    cut.iterative = true;
+    cut.max_iterations = k;
+    cut.bound_when_cut = true;
+    auto ev = Evaluate(m, ListenOnceThenOpen(), cut);
+    ASSERT_TRUE(ev.ok()) << ev.error().message;
+    EXPECT_GT(ev->error_bound, 0);
+    EXPECT_LT(ev->error_bound, previous);
+    previous = ev->error_bound;
+    EXPECT_LE((ev->V - exact->V).cwiseAbs().maxCoeff(), ev->error_bound);
+    EXPECT_LE(std::abs(ev->value_at_start - exact->value_at_start), ev->error_bound);
+  }
+  EvaluateOptions zero;
+  zero.iterative = true;
+  zero.max_iterations = 0;  // no sweep: nothing to bound
+  zero.bound_when_cut = true;
+  auto none = Evaluate(m, ListenOnceThenOpen(), zero);
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ(none->error_bound, 0);
+  EXPECT_EQ(Evaluate(m, ListenOnceThenOpen())->error_bound, 0);  // LU: exact
 }
 
 TEST(Evaluate, FiniteHorizon) {
