@@ -49,19 +49,50 @@ constexpr double kSlowdown = 1.0;
 constexpr double kSlowdown = 1.0;
 #endif
 
+// CPU seconds used so far by process `pid` (user + system, with its reaped children) and by its
+// live children (the NLP's Ipopt process), from /proc; -1 when unreadable.
+double ProcessTreeCpuSeconds(pid_t pid) {
+  const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
+  auto read_stat = [&](pid_t p, bool with_children) -> double {
+    std::ifstream in("/proc/" + std::to_string(p) + "/stat");
+    std::string line;
+    if (!std::getline(in, line)) return -1;
+    const size_t close = line.rfind(')');
+    if (close == std::string::npos) return -1;
+    std::istringstream rest(line.substr(close + 2));  // fields from 3 (state) on
+    std::vector<std::string> f;
+    for (std::string x; rest >> x;) f.push_back(x);
+    if (f.size() < 15) return -1;
+    // fields 14-17 (utime, stime, cutime, cstime) are f[11..14]
+    double t = std::stod(f[11]) + std::stod(f[12]);
+    if (with_children) t += std::stod(f[13]) + std::stod(f[14]);
+    return t / tick;
+  };
+  double total = read_stat(pid, true);
+  if (total < 0) return -1;
+  std::ifstream kids("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  for (pid_t k; kids >> k;)
+    if (double c = read_stat(k, true); c > 0) total += c;
+  return total;
+}
+
 struct RunResult {
-  int exit_code = -1;      ///< -signal when killed by a signal
-  double seconds = 0;      ///< wall clock, fork to exit
-  double cpu_seconds = 0;  ///< user + system CPU time of the process (and of children it reaped)
-  double sigint_at = -1;   ///< wall clock at which SIGINT was sent (-1: not sent)
-  long max_rss_kb = 0;     ///< peak resident set size
-  std::string out, err;    ///< stdout, stderr
+  int exit_code = -1;           ///< -signal when killed by a signal
+  double seconds = 0;           ///< wall clock, fork to exit
+  double cpu_seconds = 0;       ///< user + system CPU time of the process (and of children it reaped)
+  double sigint_at = -1;        ///< wall clock at which SIGINT was sent (-1: not sent)
+  double deadline = -1;         ///< the deadline given to RunIpomdpc (wall clock after the start)
+  double cpu_at_deadline = -1;  ///< CPU seconds of the process tree when the deadline (or SIGINT) came
+  long max_rss_kb = 0;          ///< peak resident set size
+  std::string out, err;         ///< stdout, stderr
 };
 
 // Runs ipomdpc with `args` in `cwd`; after `sigint_after` seconds (when >= 0) sends SIGINT. A run
 // still going after `kill_after` seconds is killed (the test then fails instead of hanging).
+// At `deadline` seconds (when >= 0), or when SIGINT is sent, the process tree's CPU time is
+// sampled for ExpectStopsWithin.
 RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, double sigint_after = -1,
-                     double kill_after = 120) {
+                     double kill_after = 120, double deadline = -1) {
   const std::string stem = "ipomdpc_hardening_" + std::to_string(::getpid());
   const fs::path err_path = fs::temp_directory_path() / (stem + ".err");
   const fs::path out_path = fs::temp_directory_path() / (stem + ".out");
@@ -81,14 +112,18 @@ RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, 
     ::_exit(127);
   }
   RunResult r;
+  r.deadline = sigint_after >= 0 ? -1 : deadline;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   int status = 0;
   rusage usage{};
   bool killed = false;
   while (::wait4(pid, &status, WNOHANG, &usage) == 0) {
+    if (r.deadline >= 0 && r.cpu_at_deadline < 0 && elapsed() >= r.deadline)
+      r.cpu_at_deadline = ProcessTreeCpuSeconds(pid);
     if (sigint_after >= 0 && r.sigint_at < 0 && elapsed() >= sigint_after) {
+      r.cpu_at_deadline = ProcessTreeCpuSeconds(pid);
       ::kill(pid, SIGINT);
-      r.sigint_at = elapsed();
+      r.sigint_at = r.deadline = elapsed();
     }
     if (!killed && elapsed() >= kill_after) {
       ::kill(pid, SIGKILL);
@@ -117,21 +152,31 @@ RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, 
 // The bound: a time limit or Ctrl-C is honoured within 1 s of overshoot.
 constexpr double kOvershoot = 1.0;
 
-// Checks that a run stopped within kOvershoot of `deadline` (seconds after its start). On an idle
-// machine that is its wall-clock time. On a loaded one (CTest runs tests in parallel; CI's sanitizer
-// stage ran at load 9 on 2 cores) a process waits for a core and its wall-clock overshoot says
-// little, so the overshoot is counted in CPU time: the wall-clock overshoot times the share of a
-// core the process had over its run (cpu / wall, at most 1), which on an idle machine is the
-// wall-clock overshoot itself. Still fails on a real regression: an uninterruptible step of N CPU
-// seconds past the deadline counts N at any load (Ipopt's 30-s factorization on hallway, 8 nodes,
-// counted 38). Sanitized builds get kSlowdown times the slack.
-void ExpectStopsWithin(const RunResult& r, double deadline, const std::string& what) {
-  const double share = r.seconds > 0 ? std::min(1.0, r.cpu_seconds / r.seconds) : 1.0;
-  const double overshoot = std::max(0.0, r.seconds - deadline) * share;
+// Checks that a run stopped within kOvershoot of its deadline (RunIpomdpc's `deadline`, or the
+// moment SIGINT was sent). On an idle machine that is its wall-clock time. On a loaded one (CTest
+// runs tests in parallel; CI's sanitizer stage ran at load 9 on 2 cores) a process waits for a
+// core and its wall-clock overshoot says little, so the overshoot is also measured by the
+// process's own progress, its CPU time (with its Ipopt child's), and the smallest measure counts:
+//  - CPU seconds used after the deadline (sampled from /proc at that moment): exact for SIGINT;
+//  - for a --time-limit, CPU seconds beyond the limit in all, i.e. the limit read off the
+//    process's CPU clock: a process starved before the deadline must still do its first
+//    complete result's work after it (search_and_safety with bpi: 0.2 CPU s at the 1-s deadline
+//    at load 7, 1.4 after), which on an idle machine happens before it.
+// On an idle machine all equal the wall-clock overshoot; none hides a real regression there, and
+// at any load an uninterruptible step of N CPU seconds past the deadline counts about N (Ipopt's
+// 30-s factorization on hallway, 8 nodes, counted about 30). A gross wall-clock bound (30 s past)
+// catches a process that hangs without using CPU. Sanitized builds get kSlowdown times the slack.
+void ExpectStopsWithin(const RunResult& r, const std::string& what) {
+  ASSERT_GE(r.deadline, 0) << what << ": RunIpomdpc was given no deadline (or sent no SIGINT)";
+  const double wall_after = r.seconds - r.deadline;
+  const double cpu_after = r.cpu_at_deadline >= 0 ? r.cpu_seconds - r.cpu_at_deadline : wall_after;
+  double overshoot = std::min(wall_after, cpu_after);
+  if (r.sigint_at < 0) overshoot = std::min(overshoot, r.cpu_seconds - r.deadline);
   EXPECT_LE(overshoot, kOvershoot * kSlowdown)
-      << what << ": stopped " << r.seconds << " s after its start (deadline " << deadline << " s) with "
-      << r.cpu_seconds << " s of CPU time: " << overshoot << " CPU s past the deadline\n"
+      << what << ": stopped " << r.seconds << " s after its start (deadline " << r.deadline << " s) with "
+      << r.cpu_seconds << " s of CPU time, " << cpu_after << " of them after the deadline\n"
       << r.err;
+  EXPECT_LE(wall_after, 30.0) << what << ": a hang";
 }
 
 std::string ReadAll(const fs::path& p) {
@@ -234,8 +279,9 @@ TEST(ResourceLimits, TimeLimitStopsAHardSolveWithAResult) {
     SCOPED_TRACE(solver);
     fs::remove(dir / "out.json");
     RunResult r = RunIpomdpc(
-        {"solve", HardModelFor(solver), "--solver", solver, "--time-limit", "1", "-o", "out"}, dir);
-    ExpectStopsWithin(r, 1.0, "solve --solver " + solver + " --time-limit 1");
+        {"solve", HardModelFor(solver), "--solver", solver, "--time-limit", "1", "-o", "out"}, dir, -1, 120,
+        /*deadline=*/1.0);
+    ExpectStopsWithin(r, "solve --solver " + solver + " --time-limit 1");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("(time limit)"), std::string::npos) << "the solve must have been cut: " << r.out;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
@@ -249,8 +295,8 @@ TEST(ResourceLimits, TimeLimitStopsALongIpoptIteration) {
   const fs::path dir = TempDir("timelimit_nlp");
   RunResult r = RunIpomdpc({"solve", kBench + "/pomdp/hallway.POMDP", "--solver", "nlp", "--max-nodes", "8",
                             "--time-limit", "2", "-o", "out"},
-                           dir);
-  ExpectStopsWithin(r, 2.0, "solve --solver nlp --max-nodes 8 --time-limit 2");
+                           dir, -1, 120, /*deadline=*/2.0);
+  ExpectStopsWithin(r, "solve --solver nlp --max-nodes 8 --time-limit 2");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
 }
@@ -267,8 +313,8 @@ TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
     fs::remove(dir / "out.json");
     RunResult r = RunIpomdpc({"solve", kSource + "/models/search_and_safety.ipomdp", "--solver", solver,
                               "--time-limit", "1", "-o", "out"},
-                             dir);
-    ExpectStopsWithin(r, 1.0, "solve search_and_safety --solver " + solver + " --time-limit 1");
+                             dir, -1, 120, /*deadline=*/1.0);
+    ExpectStopsWithin(r, "solve search_and_safety --solver " + solver + " --time-limit 1");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
   }
@@ -291,8 +337,8 @@ TEST(ResourceLimits, TimeLimitBoundsTheWholeCompile) {
       fs::remove(dir / "out.json");
       RunResult r = RunIpomdpc({"compile", HardModelFor(solver), "--solver", solver, "--time-limit", limit,
                                 "--quiet", "--format", "json", "-o", "out.json"},
-                               dir);
-      ExpectStopsWithin(r, std::stod(limit), "compile --solver " + solver + " --time-limit " + limit);
+                               dir, -1, 120, /*deadline=*/std::stod(limit));
+      ExpectStopsWithin(r, "compile --solver " + solver + " --time-limit " + limit);
       EXPECT_EQ(r.exit_code, 0) << r.err;
       const std::string out = ReadAll(dir / "out.json");
       EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
@@ -307,8 +353,9 @@ TEST(ResourceLimits, TimeLimitBoundsTheWholeCompile) {
 TEST(ResourceLimits, TimeLimitBoundsAParetoBudget) {
   const fs::path dir = TempDir("timelimit_pareto");
   RunResult r = RunIpomdpc(
-      {"pareto", kBench + "/pomdp/hallway.POMDP", "--max-nodes", "8", "--time-limit", "2", "--json"}, dir);
-  ExpectStopsWithin(r, 2.0, "pareto --max-nodes 8 --time-limit 2");
+      {"pareto", kBench + "/pomdp/hallway.POMDP", "--max-nodes", "8", "--time-limit", "2", "--json"}, dir, -1,
+      120, /*deadline=*/2.0);
+  ExpectStopsWithin(r, "pareto --max-nodes 8 --time-limit 2");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   ExpectFinite(r.out, "pareto output");
   EXPECT_NE(r.out.find("\"max_nodes\": 8,"), std::string::npos) << r.out;
@@ -321,7 +368,7 @@ TEST(ResourceLimits, CtrlCStopsAHardExactSolveWithAResult) {
                             "--format", "json", "-o", "out.json"},
                            dir, /*sigint_after=*/1.5);
   ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
-  ExpectStopsWithin(r, r.sigint_at, "compile --solver incprune, SIGINT");
+  ExpectStopsWithin(r, "compile --solver incprune, SIGINT");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const std::string out = ReadAll(dir / "out.json");
   EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
@@ -348,7 +395,7 @@ TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
     args.insert(args.end(), c.extra.begin(), c.extra.end());
     RunResult r = RunIpomdpc(args, dir, c.sigint_after);
     ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
-    ExpectStopsWithin(r, r.sigint_at, "solve --solver " + c.extra[1] + ", SIGINT");
+    ExpectStopsWithin(r, "solve --solver " + c.extra[1] + ", SIGINT");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("(interrupted)"), std::string::npos) << r.out;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
@@ -356,7 +403,7 @@ TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
   RunResult p = RunIpomdpc({"pareto", hallway, "--max-nodes", "8,16", "--time-limit", "2", "--json"}, dir,
                            /*sigint_after=*/1.3);
   ASSERT_GE(p.sigint_at, 0) << "finished before the SIGINT: " << p.err;
-  ExpectStopsWithin(p, p.sigint_at, "pareto, SIGINT");
+  ExpectStopsWithin(p, "pareto, SIGINT");
   EXPECT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(p.out.find("\"max_nodes\": 8,"), std::string::npos)
       << "the interrupted budget's point: " << p.out;

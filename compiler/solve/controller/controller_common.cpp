@@ -168,6 +168,7 @@ policy::PolicyGraph Grow(const ir::Model& m, policy::PolicyGraph g, int max_node
     // Candidates by gain, best first (ties: belief order), distinct (action, successors).
     std::vector<std::pair<double, Backup>> cands;
     for (const auto& b : beliefs) {
+      if (stop.ShouldStop()) break;  // each backup costs A Z S N (search_and_safety: 128 took 1 s)
       Backup bk = BackupAt(m, G, b);
       const double gain = bk.value - (ev->V * b).maxCoeff();
       if (gain > tol) cands.emplace_back(gain, std::move(bk));
