@@ -66,6 +66,7 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
     std::vector<int> todo(n);
     for (int i = 0; i < n; ++i) todo[i] = i;
     double improvement = 0;
+    const double settled = opts_.precision * (1 - st.pm().discount());
     while (!todo.empty() && !stop.ShouldStop()) {
       int pick = rng.Below(static_cast<int>(todo.size()));
       int i = todo[pick];
@@ -75,12 +76,15 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
         st.lower().Add(std::move(r.alpha));
       }
       st.peak_vectors = std::max<int64_t>(st.peak_vectors, static_cast<int64_t>(st.lower().size()));
-      // Keep in `todo` only the beliefs whose value has not reached (or passed) their old value
-      // through a vector added this stage.
+      // Keep in `todo` the beliefs that a vector added this stage has not yet improved by more
+      // than `settled`. Vectors here only accumulate, so every belief is always at or above its
+      // old value; with a near-zero margin, a backup that lifts all values uniformly by a rounding
+      // amount (the blind start vectors are converged only to ~1e-8) ended the stage after one
+      // backup: RockSample_4_4 stayed at the blind bound 8.57 for tens of stages.
       std::vector<int> rest;
       rest.reserve(todo.size());
       for (int j : todo)
-        if (j != i && st.Lower(j) <= old[j] + 1e-12 * (1 + std::abs(old[j]))) rest.push_back(j);
+        if (j != i && st.Lower(j) <= old[j] + settled) rest.push_back(j);
       todo.swap(rest);
       st.ReportProgress("perseus");
     }
@@ -89,11 +93,8 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
     double up_before = st.Upper(0);
     for (int i = n - 1; i >= 0 && !stop.ShouldStop(); --i) st.BackupUpper(i);
     double up_change = up_before - st.Upper(0);
-    if (improvement <= opts_.precision * (1 - st.pm().discount()) &&
-        up_change <= opts_.precision * (1 - st.pm().discount())) {
-      // Both bounds have settled on this set: grow it.
-      Gather(st, rng, static_cast<int>(st.size()));
-    }
+    // Both bounds have settled on this set: grow it.
+    if (improvement <= settled && up_change <= settled) Gather(st, rng, static_cast<int>(st.size()));
   }
   return st.Finish("perseus", stages, converged);
 }

@@ -85,6 +85,26 @@ TEST(RockSample44, LowerWithinOnePercentOfUpperNearPublished) {
   }
 }
 
+TEST(RockSample44, BeliefSetSolversLeaveTheBlindBound) {
+  // PBVI and Perseus within 2 s: well above walking east (10 * 0.95^3, the blind start bound)
+  // and within 10% of the value HSVI2 certifies (gap <= 1e-3). Perseus used to end each stage
+  // after one backup and stayed at exactly 8.57 for > 8 s (its lower reaches 16.8-17.9 by 0.6 s
+  // over seeds 1-7 now; 10% leaves room for the random belief set).
+  ir::Model m = Load("RockSample_4_4.pomdp");
+  ASSERT_EQ(m.num_states(), 257);
+  SolveResult exact = SolveWith(m, "hsvi2", 20.0, 1e-3);
+  ASSERT_TRUE(exact.stats.converged);
+  const double v = *exact.stats.lower;
+  for (const char* solver : {"pbvi", "perseus"}) {
+    SCOPED_TRACE(solver);
+    SolveResult r = SolveWith(m, solver, 2.0, 1e-3);
+    double lo = *r.stats.lower;
+    EXPECT_GE(lo, 10 * 0.95 * 0.95 * 0.95 + 1);
+    EXPECT_GE(lo, 0.9 * v);
+    EXPECT_LE(lo, *exact.stats.upper + 1e-9);
+  }
+}
+
 TEST(Simulation, ReturnAgreesWithTheLowerBound) {
   // tiger.95 solved to a gap of 1e-3: the simulated discounted return of the alpha-vector policy
   // must contain the bound in its 95% interval (SARSOP's shipped log: mean 19.26, CI (18.99,
