@@ -99,6 +99,7 @@ diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& 
   a.value_function = &solved->value_function;
   a.certified_value = out.certified_value;
   a.certified_horizon = eo.horizon;
+  a.certified_value_bounds = certified->value_bounds;
   a.options.name_space = opts.name_space;
   a.options.compiler_version = kVersion;
   a.options.solver = out.solver;

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "ir/model.hpp"
 #include "policy/policy_graph.hpp"
@@ -41,6 +42,9 @@ struct Artifact {
   std::optional<double> certified_value;  ///< exact evaluation of the graph at b0
   /// Set when certified_value is a finite-horizon value (over this many steps), not discounted.
   std::optional<int> certified_horizon;
+  /// When the exact evaluation was cut by the time limit: [lower, upper] on the graph's value at
+  /// b0 (policy::Certified::value_bounds), certified_value unset. JSON only.
+  std::optional<std::pair<double, double>> certified_value_bounds;
   EmitOptions options;
 };
 

@@ -100,6 +100,8 @@ diag::Expected<std::string> EmitJson(const Artifact& a) {
   j["solver"] = a.options.solver;
   if (a.certified_value) j["certified_value"] = *a.certified_value;
   if (a.certified_value && a.certified_horizon) j["certified_value_horizon"] = *a.certified_horizon;
+  if (a.certified_value_bounds)
+    j["certified_value_bounds"] = {a.certified_value_bounds->first, a.certified_value_bounds->second};
   j["safe_action"] = a.options.safe_action;
   if (m.structure && !m.structure->observation_factors.empty()) {
     auto& f = j["observation_factors"] = nlohmann::ordered_json::array();

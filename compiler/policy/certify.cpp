@@ -51,6 +51,15 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
                  (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
                  "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
                  ", " + sense(cost ? lo : hi) + "]\n";
+  } else if (!ev && !opts.merge_tolerance && out.extract.value_bounds) {
+    // The extraction's cut evaluation bounds the same value: exact minimization keeps it.
+    out.value_bounds = out.extract.value_bounds;
+    const bool cost = m.values == ir::Values::kCost;
+    const double lo = out.value_bounds->first, hi = out.value_bounds->second;
+    out.notes += std::string("ipomdpc: warning: the policy graph's exact evaluation was cut by ") +
+                 (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                 "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
+                 ", " + sense(cost ? lo : hi) + "] (from the extracted graph's evaluation)\n";
   } else if (ev) {
     out.certified_value = ev->value_at_start;
     // Unmerged, the values are already exact (extraction's, of an equivalent graph): kept as they

@@ -60,6 +60,12 @@ TEST(Certify, CutEvaluationGivesBoundsInsteadOfAValue) {
   EXPECT_LE(c->value_bounds->first, *full->certified_value);
   EXPECT_GE(c->value_bounds->second, *full->certified_value);
   EXPECT_LT(c->value_bounds->second - c->value_bounds->first, 100.0);  // 0.95^50: not vacuous
+  // The extraction's own (cut) evaluation bounds the same value (compile falls back to it when the
+  // final evaluation gets no sweep before the deadline).
+  ASSERT_TRUE(c->extract.value_bounds.has_value());
+  EXPECT_FALSE(c->extract.evaluated);
+  EXPECT_LE(c->extract.value_bounds->first, *full->certified_value);
+  EXPECT_GE(c->extract.value_bounds->second, *full->certified_value);
   EXPECT_NE(c->notes.find("no certified value, but its value at the start belief lies in ["),
             std::string::npos)
       << c->notes;

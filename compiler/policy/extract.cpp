@@ -36,8 +36,8 @@ std::string Fmt(double v) {
 
 }  // namespace
 
-diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFunction& vf,
-                                    ExtractReport* report, const EvaluateOptions& eval) {
+diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFunction& vf, ExtractReport* report,
+                                    const EvaluateOptions& eval) {
   ExtractReport local;
   ExtractReport& rep = report ? *report : local;
   rep = ExtractReport{};
@@ -130,7 +130,16 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFuncti
   // Successors the solver left open (-1) point to the start node; that is harmless exactly when
   // the vectors remain a fixed point of the graph, so only the backup residual decides closedness.
   rep.closed = rep.backup_residual <= tol;
-  auto ev = Evaluate(m, g, eval);
+  EvaluateOptions eo = eval;
+  eo.bound_when_cut = true;
+  auto ev = Evaluate(m, g, eo);
+  if (ev && ev->error_bound > 0) {  // cut: bounds only; the values stay the solver's
+    rep.value_bounds = {ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound};
+    ev = diag::Error(std::string("policy evaluation stopped by ") +
+                     (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                     " (value within [" + Fmt(rep.value_bounds->first) + ", " +
+                     Fmt(rep.value_bounds->second) + "])");
+  }
   if (ev) {
     rep.evaluated = true;
     rep.certified_value = ev->value_at_start;

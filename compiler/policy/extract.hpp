@@ -1,7 +1,9 @@
 #pragma once
 // Policy-graph extraction from a solver's value function.
 
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
@@ -22,6 +24,9 @@ struct ExtractReport {
   double solver_value = 0;       ///< value function at the start belief
   double certified_value = 0;    ///< exact value of the extracted graph at the start belief
   bool evaluated = false;        ///< certified_value is set (evaluation can fail: discount 1)
+  /// When the evaluation was cut by the time limit after at least one sweep: bounds on the
+  /// extracted graph's value at the start belief (Evaluation::error_bound); evaluated stays false.
+  std::optional<std::pair<double, double>> value_bounds;
 };
 
 /// From the exact solvers' backup choices (ValueFunction::closed: successors refer to the same
