@@ -12,6 +12,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
+#include <string>
 
 #include "diag/diagnostic.hpp"
 #include "driver/commands.hpp"
@@ -82,7 +84,12 @@ int Run(SolveCommand& c) {
     co.eval.stop = &budget;
     auto certified = policy::Certify(m, r.value_function, co);
     if (!certified) return ReportError(certified.error());
-    std::fputs(certified->notes.c_str(), stderr);
+    // In text mode the summary's "merge:" line below says what Certify's merge note says: the
+    // note is left out there, so the merge is reported once.
+    std::istringstream notes(certified->notes);
+    for (std::string line; std::getline(notes, line);)
+      if (c.json || !certified->value_lost || line.rfind("ipomdpc: note: --merge-tolerance ", 0) != 0)
+        std::fprintf(stderr, "%s\n", line.c_str());
     cert = std::move(*certified);
   }
   const double sense = m.values == ir::Values::kCost ? -1 : 1;

@@ -102,6 +102,17 @@ TEST(MergeTolerance, ZeroLosesNothing) {
   EXPECT_NEAR(j["certified_value"].get<double>(), 19.371368, 1e-5);
 }
 
+TEST(MergeTolerance, SolveTextSaysItOnce) {
+  CliRun r = Ipomdpc("solve " + kPomdp + "tiger.95.POMDP --solver incprune --lp dense -q --merge-tolerance 1000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string all = r.out + r.err;
+  size_t count = 0;
+  for (size_t p = all.find("5 -> 1 nodes"); p != std::string::npos; p = all.find("5 -> 1 nodes", p + 1)) ++count;
+  EXPECT_EQ(count, 1u) << "stdout:\n" << r.out << "stderr:\n" << r.err;
+  EXPECT_NE(r.out.find("merge:           tolerance 1000, 5 -> 1 nodes, value lost 39.37136"), std::string::npos)
+      << r.out;
+}
+
 TEST(MergeTolerance, CompileMergesTooAndSaysWhatItLost) {
   const fs::path out = fs::temp_directory_path() / ("ipomdpc_merge_" + std::to_string(::getpid()) + ".json");
   CliRun r = Ipomdpc("compile " + kPomdp +
