@@ -303,12 +303,12 @@ TEST(ResourceLimits, TimeLimitStopsALongIpoptIteration) {
 
 // search_and_safety (1920 states, 1920 observations) is where single steps are long: one sweep
 // of the FIB upper bound (every point-based solver's initialization), one LP of bounded policy
-// iteration, the NLP's structure. Before they polled the limit: sarsop 5.9 s, bpi and nlp over
-// 40 s at a 2-s limit. Not yet the exact solvers: their first backup (15 s) does not poll it
-// (enum 10 s, witness 45 s, incprune 8.4 s at a 1-s limit; solve/exact, not covered here).
+// iteration, the NLP's structure, the exact solvers' first backup (the simplex corners of 3,840
+// projections). Before they polled the limit: sarsop 5.9 s, bpi and nlp over 40 s at a 2-s limit;
+// enum 10 s, witness 45 s, incprune 8.4 s at a 1-s limit.
 TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
   const fs::path dir = TempDir("timelimit_huge");
-  for (const std::string solver : {"sarsop", "bpi", "nlp"}) {
+  for (const std::string solver : {"sarsop", "bpi", "nlp", "enum", "witness", "incprune"}) {
     SCOPED_TRACE(solver);
     fs::remove(dir / "out.json");
     RunResult r = RunIpomdpc({"solve", kSource + "/models/search_and_safety.ipomdp", "--solver", solver,

@@ -641,10 +641,22 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
   }
   if (warm_start && warm_start->num_nodes() > 0 && warm_start->num_nodes() <= N) {
     // The warm start itself competes, so the result is never worse than it.
-    // Past the limit: the warm start as it is (Polish would evaluate it once more first).
-    policy::PolicyGraph g = stop.ShouldStop() ? *warm_start : Polish(m, *warm_start, stop);
-    auto dev = policy::Evaluate(m, g);
-    if (dev && dev->value_at_start > best.deterministic_value) {
+    // Past the limit: the warm start as it is (Polish would evaluate it once more first), with
+    // the node values it carries when it has them (BPI's: one LU evaluation fewer past the
+    // deadline, about 1 CPU s on search_and_safety's 1,920 states).
+    const bool late = stop.ShouldStop();
+    policy::PolicyGraph g = late ? *warm_start : Polish(m, *warm_start, stop);
+    const bool has_values = g.values.size() == static_cast<size_t>(g.num_nodes()) &&
+                            g.start >= 0 && g.start < g.num_nodes() &&
+                            g.values[g.start].size() == m.start.size();
+    if (late && has_values) {
+      const double v = g.values[g.start].dot(m.start);
+      if (v > best.deterministic_value) {
+        best.deterministic_value = v;
+        best.deterministic = g;
+        best.from_warm_start = true;
+      }
+    } else if (auto dev = policy::Evaluate(m, g); dev && dev->value_at_start > best.deterministic_value) {
       best.deterministic_value = dev->value_at_start;
       g.values.clear();
       for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(dev->V.row(n).transpose());

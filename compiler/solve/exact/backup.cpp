@@ -134,4 +134,15 @@ void BestBackupAt(const Projection& model, int a, const std::vector<ProjectedSet
   }
 }
 
+void BestBackupAtCorner(const Projection& model, int a, const std::vector<ProjectedSet>& g, int s,
+                        Eigen::VectorXd* value, std::vector<int>* choice) {
+  *value = model.R.col(a);
+  choice->assign(model.Z, 0);
+  for (int z = 0; z < model.Z; ++z) {
+    int k = LexBestAtCorner(g[z].values, s);
+    (*choice)[z] = k;
+    *value += g[z].values.col(k);
+  }
+}
+
 }  // namespace ipomdpc::solve::exact

@@ -108,5 +108,8 @@ void ParallelFor(int n, int threads, const std::function<void(int task, int work
 /// (each part lexicographically best at b).
 void BestBackupAt(const Projection& model, int a, const std::vector<ProjectedSet>& g,
                   const Eigen::VectorXd& b, Eigen::VectorXd* value, std::vector<int>* choice);
+/// The same at the corner belief of state s (O(sum_z |G_z|) instead of O(sum_z |G_z| |S|)).
+void BestBackupAtCorner(const Projection& model, int a, const std::vector<ProjectedSet>& g, int s,
+                        Eigen::VectorXd* value, std::vector<int>* choice);
 
 }  // namespace ipomdpc::solve::exact

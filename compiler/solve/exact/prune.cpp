@@ -39,6 +39,33 @@ int LexBestAt(const Eigen::Ref<const Eigen::MatrixXd>& vectors, const Eigen::Vec
   return best;
 }
 
+int LexBestAtCorner(const Eigen::Ref<const Eigen::MatrixXd>& vectors, int s) {
+  const int n = static_cast<int>(vectors.cols());
+  if (n == 0) return -1;
+  const int rows = static_cast<int>(vectors.rows());
+  double m = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) m = std::max(m, vectors(s, i));
+  const double tie = 1e-12 * std::max(1.0, std::abs(m));
+  int best = -1;
+  for (int i = 0; i < n; ++i) {
+    if (vectors(s, i) < m - tie) continue;
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const double* a = vectors.col(i).data();
+    const double* c = vectors.col(best).data();
+    for (int r = 0; r < rows; ++r) {
+      if (a[r] > c[r]) {
+        best = i;
+        break;
+      }
+      if (a[r] < c[r]) break;
+    }
+  }
+  return best;
+}
+
 bool PointwiseDominates(const double* u, const double* c, int n, double tolerance) {
   for (int s = 0; s < n; ++s)
     if (u[s] < c[s] - tolerance) return false;
@@ -362,15 +389,23 @@ PruneResult PruneWhole(const Candidates& cand, const std::vector<Eigen::VectorXd
     return false;
   };
 
-  // Seeds: the simplex corners, then the given beliefs.
-  Eigen::VectorXd corner = Eigen::VectorXd::Zero(S);
+  // Seeds: the simplex corners, then the given beliefs (with many states these loops are the
+  // bulk of a prune's work, so they poll the stop too).
+  auto stopped = [&](int k) { return k % 64 == 63 && ctx.stop && ctx.stop->ShouldStop(); };
   for (int s = 0; s < S; ++s) {
-    corner.setZero();
-    corner[s] = 1.0;
-    int j = cand.BestAt(corner);
-    if (state[j] != kWinner) add_winner(j, corner);
+    if (stopped(s)) {
+      out.stopped = true;
+      return out;
+    }
+    int j = cand.BestAtCorner(s);
+    if (state[j] != kWinner) add_winner(j, Eigen::VectorXd::Unit(S, s));
   }
-  for (const auto& b : seeds) {
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const auto& b = seeds[k];
+    if (stopped(static_cast<int>(k))) {
+      out.stopped = true;
+      return out;
+    }
     if (b.size() != S) continue;
     int j = cand.BestAt(b);
     if (state[j] != kWinner) add_winner(j, b);

@@ -33,6 +33,10 @@ namespace ipomdpc::solve::exact {
 /// parsimonious set), then the lowest index. -1 when there are no columns.
 int LexBestAt(const Eigen::Ref<const Eigen::MatrixXd>& vectors, const Eigen::VectorXd& b);
 
+/// LexBestAt at the corner belief e_s: the best column in row s, then the same tie-breaking.
+/// O(n) where LexBestAt is O(n |S|).
+int LexBestAtCorner(const Eigen::Ref<const Eigen::MatrixXd>& vectors, int s);
+
 /// True when u >= c - tolerance in every state (u pointwise dominates c within the tolerance).
 bool PointwiseDominates(const double* u, const double* c, int n, double tolerance);
 
@@ -46,6 +50,8 @@ class Candidates {
   virtual void Get(int i, double* out) const = 0;
   /// The best candidate at b, with LexBestAt's tie-breaking.
   virtual int BestAt(const Eigen::VectorXd& b) const = 0;
+  /// BestAt(e_s), the corner of state s.
+  virtual int BestAtCorner(int s) const = 0;
   /// The same, when every candidate below `first` is known not to be best at b (a hint: the
   /// answer is BestAt's either way).
   virtual int BestAtFrom(const Eigen::VectorXd& b, int first) const {
@@ -65,6 +71,7 @@ class MatrixCandidates final : public Candidates {
   int dim() const override { return static_cast<int>(m_.rows()); }
   void Get(int i, double* out) const override;
   int BestAt(const Eigen::VectorXd& b) const override { return LexBestAt(m_, b); }
+  int BestAtCorner(int s) const override { return LexBestAtCorner(m_, s); }
   int BestAtFrom(const Eigen::VectorXd& b, int first) const override {
     return first + LexBestAt(m_.rightCols(m_.cols() - first), b);
   }
@@ -86,6 +93,9 @@ class CrossSumCandidates final : public Candidates {
   int dim() const override { return static_cast<int>(a_.rows()); }
   void Get(int i, double* out) const override;
   int BestAt(const Eigen::VectorXd& b) const override;
+  int BestAtCorner(int s) const override {
+    return LexBestAtCorner(a_, s) * static_cast<int>(b_.cols()) + LexBestAtCorner(b_, s);
+  }
   /// Splits a's columns (candidates are a-major), or b's when a has one column.
   bool Split(std::unique_ptr<Candidates>* lo, std::unique_ptr<Candidates>* hi,
              int* offset) const override;

@@ -215,6 +215,19 @@ TEST(TwoStatePrune, TheToleranceDropsWhatAddsLessThanIt) {
   }
 }
 
+TEST(LexBestAtCorner, SameAsLexBestAtTheCornerBelief) {
+  // Small integers: ties in a row are common, so the lexicographic tie-breaking is exercised.
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> u(0, 3);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::MatrixXd m(4, 1 + trial % 13);
+    for (int j = 0; j < m.cols(); ++j)
+      for (int s = 0; s < 4; ++s) m(s, j) = u(rng);
+    for (int s = 0; s < 4; ++s)
+      EXPECT_EQ(LexBestAtCorner(m, s), LexBestAt(m, Eigen::VectorXd::Unit(4, s))) << trial << " " << s;
+  }
+}
+
 TEST(CrossSumCandidates, BestIsSumOfBests) {
   Eigen::MatrixXd a = Cols({{0, 1}, {1, 0}});
   Eigen::MatrixXd b = Cols({{0, 2}, {2, 0}, {0.9, 0.9}});

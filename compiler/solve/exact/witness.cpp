@@ -28,24 +28,31 @@ bool ActionSet(BackupContext& ctx, DominanceLp& lp, int a, const VectorSet& v, V
     lp.AddCompetitor(e.value.data());
     q.push_back(std::move(e));
   };
-  auto add_best_at = [&](const Eigen::VectorXd& b) {
+  auto add_best_at = [&](const Eigen::VectorXd& b, int corner) {
     Entry e;
-    BestBackupAt(m, a, g, b, &e.value, &e.choice);
+    if (corner >= 0) {
+      BestBackupAtCorner(m, a, g, corner, &e.value, &e.choice);
+    } else {
+      BestBackupAt(m, a, g, b, &e.value, &e.choice);
+    }
     if (present.count(e.choice)) return false;
     e.witness = b;
     add_entry(std::move(e));
     return true;
   };
-  // Start from the corners and last epoch's witnesses (each gives a vector of Q_a for free).
-  Eigen::VectorXd corner = Eigen::VectorXd::Zero(S);
+  // Start from the corners and last epoch's witnesses (each gives a vector of Q_a for free);
+  // with many states this is much of the work, so it polls the stop.
+  auto stopped = [&](size_t k) { return k % 64 == 63 && ctx.stop && ctx.stop->ShouldStop(); };
   for (int s = 0; s < S; ++s) {
-    corner.setZero();
-    corner[s] = 1.0;
-    add_best_at(corner);
+    if (stopped(s)) return false;
+    add_best_at(Eigen::VectorXd::Unit(S, s), s);
   }
   const int seed_key = a * (Z + 1) + Z;
-  for (const auto& b : ctx.seeds[seed_key])
-    if (b.size() == S) add_best_at(b);
+  for (size_t k = 0; k < ctx.seeds[seed_key].size(); ++k) {
+    const auto& b = ctx.seeds[seed_key][k];
+    if (stopped(k)) return false;
+    if (b.size() == S) add_best_at(b, -1);
+  }
 
   auto dominated = [&](const Eigen::VectorXd& c) {
     for (const auto& e : q)
@@ -77,7 +84,7 @@ bool ActionSet(BackupContext& ctx, DominanceLp& lp, int a, const VectorSet& v, V
             for (const auto& e : q) best = std::max(best, e.value.dot(r.belief));
             if (nu.dot(r.belief) - best <= ctx.tolerance) break;
           }
-          if (!add_best_at(r.belief)) {
+          if (!add_best_at(r.belief, -1)) {
             // The best backup at the witness is already in Q_a (only by rounding): take the
             // neighbour itself.
             Entry e;
