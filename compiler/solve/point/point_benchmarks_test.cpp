@@ -23,6 +23,20 @@ ir::Model Load(const std::string& file) {
   return m.ok() ? *m : ir::Model{};
 }
 
+// Sanitized builds (scripts/sanitize: clang ASan+UBSan at -O1) run the solvers about 5x slower,
+// so a check of what a solver reaches within a time budget gets that much more time there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowdown = 5.0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kSlowdown = 5.0;
+#else
+constexpr double kSlowdown = 1.0;
+#endif
+#else
+constexpr double kSlowdown = 1.0;
+#endif
+
 SolveResult SolveWith(const ir::Model& m, const std::string& solver, double seconds, double precision) {
   SolverOptions opts;
   opts.solver = solver;
@@ -97,7 +111,7 @@ TEST(RockSample44, BeliefSetSolversLeaveTheBlindBound) {
   const double v = *exact.stats.lower;
   for (const char* solver : {"pbvi", "perseus"}) {
     SCOPED_TRACE(solver);
-    SolveResult r = SolveWith(m, solver, 2.0, 1e-3);
+    SolveResult r = SolveWith(m, solver, 2.0 * kSlowdown, 1e-3);
     double lo = *r.stats.lower;
     EXPECT_GE(lo, 10 * 0.95 * 0.95 * 0.95 + 1);
     EXPECT_GE(lo, 0.9 * v);
