@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -181,10 +182,14 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
   StopControl bpi_stop = std::isfinite(remaining) ? StopControl(0.5 * remaining) : StopControl();
   double last_value = -std::numeric_limits<double>::infinity();
   int stall = 0;
+  // The last evaluation of c, while c has not changed since (each one is an LU solve of |S| x
+  // nodes unknowns, seconds on search_and_safety: not repeated after the loop when still valid).
+  std::optional<policy::Evaluation> evaluated;
   for (int iter = 0; iter < 2000 && !bpi_stop.ShouldStop(); ++iter) {
     res.iterations = iter + 1;
     auto ev = policy::Evaluate(m, c);
     if (!ev) return ev.take_error();
+    evaluated = *ev;
     const Eigen::MatrixXd& V = ev->V;
     c.start = BestNodeAt(V, m.start);
     const double value = V.row(c.start).dot(m.start);
@@ -215,6 +220,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     last_value = std::max(last_value, value);
     if (any && stall < 3) {
       c = std::move(next);
+      evaluated.reset();
       continue;
     }
     // Escape: add the best deterministic backups at tangent and reachable beliefs.
@@ -222,6 +228,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     if (any) c = std::move(next);
     auto ev2 = policy::Evaluate(m, c);
     if (!ev2) return ev2.take_error();
+    evaluated = *ev2;
     auto G2 = SuccessorValues(m, ev2->V);
     std::vector<Eigen::VectorXd> beliefs = ReachableBeliefs(m, Determinize(c), 4, 64);
     // Polled: with many observations (search_and_safety: 1920) these backups take seconds.
@@ -263,20 +270,36 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
       AddNode(c, cd.action, cd.next);
     }
     if (added.empty()) break;  // no belief where a new node helps: converged for this size
+    evaluated.reset();         // new nodes: c changed
     stall = 0;
   }
-  auto ev = policy::Evaluate(m, c);
-  if (!ev) return ev.take_error();
-  c.start = BestNodeAt(ev->V, m.start);
-  res.stochastic_value = ev->V.row(c.start).dot(m.start);
+  if (!evaluated) {
+    auto ev = policy::Evaluate(m, c);
+    if (!ev) return ev.take_error();
+    evaluated = *ev;
+  }
+  c.start = BestNodeAt(evaluated->V, m.start);
+  res.stochastic_value = evaluated->V.row(c.start).dot(m.start);
   res.stochastic = c;
-  if (stop.ShouldStop()) {
+  const bool late = stop.ShouldStop();
+  if (late) {
     // Past the limit (or Ctrl-C) already: the rounded controller as it is, evaluated once.
     res.deterministic = Determinize(c);
   } else {
     res.deterministic = Grow(m, Polish(m, Determinize(c), stop), max_nodes, stop);
   }
-  auto dev = policy::Evaluate(m, res.deterministic);
+  // A controller that is deterministic already rounds to itself: its values are known.
+  auto deterministic = [&] {
+    for (int n = 0; n < c.num_nodes; ++n) {
+      const int a = res.deterministic.action[n];
+      if (c.Psi(n, a) != 1.0) return false;
+      for (int z = 0; z < Z; ++z)
+        if (c.Eta(n, a, z, res.deterministic.next[static_cast<size_t>(n) * Z + z]) != 1.0) return false;
+    }
+    return true;
+  };
+  auto dev = late && deterministic() ? diag::Expected<policy::Evaluation>(*evaluated)
+                                     : policy::Evaluate(m, res.deterministic);
   if (!dev) return dev.take_error();
   res.deterministic.start = BestNodeAt(dev->V, m.start);
   res.deterministic.values.clear();
