@@ -54,6 +54,9 @@ PruneContext BackupContext::Prune(DominanceLp* lp, bool parallel) const {
 
 bool ProjectPruned(BackupContext& ctx, DominanceLp& lp, int a, int z, const VectorSet& v,
                    int seed_key, ProjectedSet* out, bool parallel) {
+  // Polled per projection: a model with many observations (search_and_safety: 2 x 1,920 of them)
+  // spends its first backup in thousands of small projections and prunes.
+  if (ctx.stop && ctx.stop->ShouldStop()) return false;
   const Projection& m = *ctx.model;
   if (!m.possible(a, z)) {
     out->values = Eigen::MatrixXd::Zero(m.S, 1);

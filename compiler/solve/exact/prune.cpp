@@ -371,6 +371,10 @@ PruneResult PruneWhole(const Candidates& cand, const std::vector<Eigen::VectorXd
   std::vector<int> winners;
   std::vector<double> wvals;  // winners' values, S per winner
   std::vector<Eigen::VectorXd> witness;
+  if (ctx.stop && ctx.stop->ShouldStop()) {
+    out.stopped = true;
+    return out;
+  }
   DominanceLp& lp = *ctx.lp;
   lp.Reset(S);
   std::vector<double> buf(S);
