@@ -20,8 +20,18 @@ Projection::Projection(const ir::Model& m, double dense_bytes)
             if (t.value() * o.value() != 0.0)
               trips[o.col()].emplace_back(s, t.col(), discount * t.value() * o.value());
       for (int z = 0; z < Z; ++z) {
+        // The triplets come row by row, columns ascending, no duplicates: filled in one pass
+        // (setFromTriplets sorts through a transposed copy, which for |A| |Z| = 3,840 mostly
+        // empty matrices of search_and_safety was most of the solver's start-up).
+        const auto& tz = trips[z];
         ir::SparseMatrix p(S, S);
-        p.setFromTriplets(trips[z].begin(), trips[z].end());
+        p.reserve(static_cast<Eigen::Index>(tz.size()));
+        size_t k = 0;
+        for (int s = 0; s < S; ++s) {
+          p.startVec(s);
+          for (; k < tz.size() && tz[k].row() == s; ++k) p.insertBack(s, tz[k].col()) = tz[k].value();
+        }
+        p.finalize();
         possible_[a * Z + z] = p.nonZeros() > 0;
         sparse_p_[a * Z + z] = std::move(p);
       }
