@@ -63,29 +63,29 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
     std::vector<double> old(n);
     for (int i = 0; i < n; ++i) old[i] = st.Lower(i);
     // Beliefs not yet improved this stage.
-    std::vector<int> todo(n);
-    for (int i = 0; i < n; ++i) todo[i] = i;
+    std::vector<int> unimproved(n);
+    for (int i = 0; i < n; ++i) unimproved[i] = i;
     double improvement = 0;
     const double settled = opts_.precision * (1 - st.pm().discount());
-    while (!todo.empty() && !stop.ShouldStop()) {
-      int pick = rng.Below(static_cast<int>(todo.size()));
-      int i = todo[pick];
+    while (!unimproved.empty() && !stop.ShouldStop()) {
+      int pick = rng.Below(static_cast<int>(unimproved.size()));
+      int i = unimproved[pick];
       BackupResult r = st.BackupLower(i);
       if (r.value > st.Lower(i) + 1e-12 * (1 + std::abs(old[i]))) {
         improvement = std::max(improvement, r.value - old[i]);
         st.lower().Add(std::move(r.alpha));
       }
       st.peak_vectors = std::max<int64_t>(st.peak_vectors, static_cast<int64_t>(st.lower().size()));
-      // Keep in `todo` the beliefs that a vector added this stage has not yet improved by more
+      // Keep in `unimproved` the beliefs that a vector added this stage has not yet improved by more
       // than `settled`. Vectors here only accumulate, so every belief is always at or above its
       // old value; with a near-zero margin, a backup that lifts all values uniformly by a rounding
       // amount (the blind start vectors are converged only to ~1e-8) ended the stage after one
       // backup: RockSample_4_4 stayed at the blind bound 8.57 for tens of stages.
       std::vector<int> rest;
-      rest.reserve(todo.size());
-      for (int j : todo)
+      rest.reserve(unimproved.size());
+      for (int j : unimproved)
         if (j != i && st.Lower(j) <= old[j] + settled) rest.push_back(j);
-      todo.swap(rest);
+      unimproved.swap(rest);
       st.ReportProgress("perseus");
     }
     ++stages;
