@@ -1,8 +1,10 @@
 #pragma once
 // Exact evaluation of a policy graph (finite-state controller): solves
 //   (I - gamma T_pi) V = R_pi   over (node, state) pairs
-// with a sparse LU (SuiteSparse UMFPACK); iterative evaluation when asked, or under a deadline
-// (EvaluateOptions::stop) for systems too large for the LU's cost to be bounded.
+// with a sparse LU (SuiteSparse UMFPACK) up to a size; larger systems, and under a deadline
+// (EvaluateOptions::stop) those too large for the LU's cost to be bounded, iteratively: BiCGSTAB
+// in chunks, each certified by its residual (||V* - V|| <= ||r|| / (1 - gamma)), falling back to
+// value iteration when it stalls. Value iteration alone when asked (EvaluateOptions::iterative).
 //   V(n, s) = R(s, a_n) + gamma * sum_s' T[a_n](s, s') * sum_z O[a_n](s', z) * V(next(n, z), s')
 
 #include <Eigen/Core>
@@ -33,20 +35,25 @@ struct EvaluateOptions {
   /// Finite horizon (model's or user's): evaluate the graph for this many steps instead.
   std::optional<int> horizon;
   /// Time budget (--time-limit, Ctrl-C): when given and it has a deadline or was interrupted,
-  /// systems over kDirectMaxDim unknowns are solved by value iteration (same tolerance) instead
-  /// of the LU, whose cost cannot be bounded (dense fill-in: seconds at 5000 unknowns), and every
-  /// iteration (and every finite-horizon step) polls it; past it, Evaluate fails with an error
-  /// saying so. Small systems always use the LU (milliseconds).
+  /// systems over kDirectMaxDim unknowns are solved iteratively (same tolerance) instead of by
+  /// the LU, whose cost cannot be bounded (dense fill-in: seconds at 5000 unknowns), and the
+  /// iteration (every finite-horizon step, every chunk after the first of the iterative solve)
+  /// polls it; past it, Evaluate fails with an error saying so, or with bound_when_cut returns
+  /// its iterate and bound. Small systems always use the LU (milliseconds).
   const solve::StopControl* stop = nullptr;
   /// Iterative only: at most this many value-iteration sweeps.
   int64_t max_iterations = 10000000;
-  /// When the value iteration is cut (stop, or max_iterations) after at least one sweep, return
-  /// its iterate with Evaluation::error_bound instead of failing.
+  /// When the iteration is cut (stop, or max_iterations) after at least one sweep, return its
+  /// iterate with Evaluation::error_bound instead of failing. (The first chunk of the iterative
+  /// solve of a large system always runs, O(nnz) work, so it always has a bound.)
   bool bound_when_cut = false;
 };
 
 /// Unknowns (nodes x states) up to which the LU is used even under a deadline.
 inline constexpr int64_t kDirectMaxDim = 1000;
+/// Unknowns up to which the LU is used without a deadline; larger systems are solved
+/// iteratively (BiCGSTAB, then value iteration), certified by the residual to the tolerance.
+inline constexpr int64_t kDirectMaxDimUnbudgeted = 20000;
 
 /// Exact value of a deterministic graph. Errors: malformed graph (sizes, successor out of range,
 /// action out of range), discount 1 without a horizon, a singular system, or opts.stop said stop.

@@ -155,6 +155,9 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
   const int max_nodes = std::max(1, opts.max_nodes.value_or(16));
   Progress progress(opts.progress);
   if (m.discount >= 1.0) return diag::Error("bpi needs a discount below 1");
+  // Every evaluation polls the limit: on large models (search_and_safety, 1920 states) one costs
+  // a sizeable share of a second, and past the limit it returns its bounded first pass.
+  policy::EvaluateOptions eval = EvaluateUnder(stop);
   // Start: the best one-action self-loop at b0.
   StochasticController c;
   c.num_actions = A;
@@ -167,7 +170,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
       one.num_observations = Z;
       one.action = {a};
       one.next.assign(Z, 0);
-      auto ev = policy::Evaluate(m, one);
+      auto ev = policy::Evaluate(m, one, eval);
       if (!ev) return ev.take_error();
       if (ev->value_at_start > best) {
         best = ev->value_at_start;
@@ -180,6 +183,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
   // With a time limit, BPI proper gets half of it; the deterministic finish (Polish, Grow) the rest.
   const double remaining = stop.Remaining();
   StopControl bpi_stop = std::isfinite(remaining) ? StopControl(0.5 * remaining) : StopControl();
+  policy::EvaluateOptions bpi_eval = EvaluateUnder(bpi_stop);
   double last_value = -std::numeric_limits<double>::infinity();
   int stall = 0;
   // The last evaluation of c, while c has not changed since (each one is an LU solve of |S| x
@@ -187,9 +191,10 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
   std::optional<policy::Evaluation> evaluated;
   for (int iter = 0; iter < 2000 && !bpi_stop.ShouldStop(); ++iter) {
     res.iterations = iter + 1;
-    auto ev = policy::Evaluate(m, c);
+    auto ev = policy::Evaluate(m, c, bpi_eval);
     if (!ev) return ev.take_error();
     evaluated = *ev;
+    if (ev->error_bound > 0) break;  // cut by the limit: improving against bounds is pointless
     const Eigen::MatrixXd& V = ev->V;
     c.start = BestNodeAt(V, m.start);
     const double value = V.row(c.start).dot(m.start);
@@ -226,9 +231,10 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     // Escape: add the best deterministic backups at tangent and reachable beliefs.
     if (c.num_nodes >= max_nodes) break;
     if (any) c = std::move(next);
-    auto ev2 = policy::Evaluate(m, c);
+    auto ev2 = policy::Evaluate(m, c, bpi_eval);
     if (!ev2) return ev2.take_error();
     evaluated = *ev2;
+    if (ev2->error_bound > 0) break;
     auto G2 = SuccessorValues(m, ev2->V);
     std::vector<Eigen::VectorXd> beliefs = ReachableBeliefs(m, Determinize(c), 4, 64);
     // Polled: with many observations (search_and_safety: 1920) these backups take seconds.
@@ -274,7 +280,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     stall = 0;
   }
   if (!evaluated) {
-    auto ev = policy::Evaluate(m, c);
+    auto ev = policy::Evaluate(m, c, eval);
     if (!ev) return ev.take_error();
     evaluated = *ev;
   }
@@ -299,7 +305,7 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
     return true;
   };
   auto dev = late && deterministic() ? diag::Expected<policy::Evaluation>(*evaluated)
-                                     : policy::Evaluate(m, res.deterministic);
+                                     : policy::Evaluate(m, res.deterministic, eval);
   if (!dev) return dev.take_error();
   res.deterministic.start = BestNodeAt(dev->V, m.start);
   res.deterministic.values.clear();

@@ -98,8 +98,9 @@ std::vector<Eigen::VectorXd> FirstBeliefs(const ir::Model& m, const policy::Poli
 
 policy::PolicyGraph Polish(const ir::Model& m, policy::PolicyGraph g, const StopControl& stop,
                            int max_rounds) {
-  auto ev = policy::Evaluate(m, g);
-  if (!ev) return g;
+  const policy::EvaluateOptions eval = EvaluateUnder(stop);
+  auto ev = policy::Evaluate(m, g, eval);
+  if (!ev || ev->error_bound > 0) return g;
   g.start = BestNodeAt(ev->V, m.start);
   double value = ev->V.row(g.start).dot(m.start);
   const double tol = 1e-10 * std::max(1.0, std::abs(value));
@@ -115,8 +116,8 @@ policy::PolicyGraph Polish(const ir::Model& m, policy::PolicyGraph g, const Stop
       trial.action[n] = bk.action;
       for (int z = 0; z < g.num_observations; ++z)
         trial.next[static_cast<size_t>(n) * g.num_observations + z] = bk.next[z];
-      auto tev = policy::Evaluate(m, trial);
-      if (!tev) continue;
+      auto tev = policy::Evaluate(m, trial, eval);
+      if (!tev || tev->error_bound > 0) continue;
       trial.start = BestNodeAt(tev->V, m.start);
       double tv = tev->V.row(trial.start).dot(m.start);
       if (tv > value + tol) {
@@ -158,8 +159,9 @@ std::vector<Eigen::VectorXd> ReachedBeliefs(const ir::Model& m, const policy::Po
 }  // namespace
 
 policy::PolicyGraph Grow(const ir::Model& m, policy::PolicyGraph g, int max_nodes, const StopControl& stop) {
-  auto ev = policy::Evaluate(m, g);
-  if (!ev) return g;
+  const policy::EvaluateOptions eval = EvaluateUnder(stop);
+  auto ev = policy::Evaluate(m, g, eval);
+  if (!ev || ev->error_bound > 0) return g;
   double value = ev->V.row(g.start).dot(m.start);
   while (g.num_nodes() < max_nodes && !stop.ShouldStop()) {
     const double tol = 1e-10 * std::max(1.0, std::abs(value));
@@ -181,8 +183,8 @@ policy::PolicyGraph Grow(const ir::Model& m, policy::PolicyGraph g, int max_node
       trial.action.push_back(cands[k].second.action);
       for (int z = 0; z < g.num_observations; ++z) trial.next.push_back(cands[k].second.next[z]);
       trial = Polish(m, trial, stop);
-      auto tev = policy::Evaluate(m, trial);
-      if (!tev) continue;
+      auto tev = policy::Evaluate(m, trial, eval);
+      if (!tev || tev->error_bound > 0) continue;
       const double tv = tev->V.row(trial.start).dot(m.start);
       if (tv > value + tol) {
         g = std::move(trial);

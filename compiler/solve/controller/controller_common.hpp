@@ -14,6 +14,15 @@
 
 namespace ipomdpc::solve::controller {
 
+/// Evaluation options for work under `stop`: every evaluation polls it, and one cut by it returns
+/// its first pass's values with an error bound (Evaluation::error_bound > 0) instead of failing.
+inline policy::EvaluateOptions EvaluateUnder(const StopControl& stop) {
+  policy::EvaluateOptions eo;
+  eo.stop = &stop;
+  eo.bound_when_cut = true;
+  return eo;
+}
+
 /// G[a * Z + z](s, n') = sum_s' T[a](s, s') O[a](s', z) V(n', s'), for V = nodes x states.
 std::vector<Eigen::MatrixXd> SuccessorValues(const ir::Model& m, const Eigen::MatrixXd& V);
 

@@ -506,13 +506,14 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
   // it takes seconds and 0.5 GB: not worth building when the limit has already passed).
   std::optional<Structure> st;
   Progress progress(opts.progress);
+  const policy::EvaluateOptions eval = EvaluateUnder(stop);  // bounded past the limit
   NlpResult best;
   best.deterministic_value = -std::numeric_limits<double>::infinity();
   best.stochastic_value = -std::numeric_limits<double>::infinity();
   uint64_t root = opts.seed;
   Eigen::MatrixXd qmdp;  // QMDP values, for belief-grounded starts (computed on first use)
   auto consider_deterministic = [&](const policy::PolicyGraph& g) {
-    auto dev = policy::Evaluate(m, g);
+    auto dev = policy::Evaluate(m, g, eval);
     if (dev && dev->value_at_start > best.deterministic_value) {
       best.deterministic_value = dev->value_at_start;
       best.deterministic = g;
@@ -554,11 +555,11 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
       basep = &base;
       peak = 0.99;
       policy::PolicyGraph polished = Polish(m, base, stop);
-      if (auto pev = policy::Evaluate(m, polished)) rec.start_value = pev->value_at_start;
+      if (auto pev = policy::Evaluate(m, polished, eval)) rec.start_value = pev->value_at_start;
       consider_deterministic(polished);
     }
     policy::StochasticController c0 = RandomController(m, N, seed, basep, peak);
-    auto ev0 = policy::Evaluate(m, c0);
+    auto ev0 = policy::Evaluate(m, c0, eval);
     if (!ev0) return ev0.take_error();
     std::vector<double> x0(static_cast<size_t>(N) * S + static_cast<size_t>(N) * A +
                            static_cast<size_t>(N) * A * Z * N);
@@ -616,11 +617,11 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
       }
     }
     c.start = 0;
-    auto ev = policy::Evaluate(m, c);
+    auto ev = policy::Evaluate(m, c, eval);
     if (!ev) return ev.take_error();
     const double sv = ev->value_at_start;
     policy::PolicyGraph g = Polish(m, Determinize(c), stop);
-    auto dev = policy::Evaluate(m, g);
+    auto dev = policy::Evaluate(m, g, eval);
     if (!dev) return dev.take_error();
     progress.Report("nlp: restart " + std::to_string(r) + ", " + std::to_string(N) + " nodes, NLP " +
                         std::to_string(outcome.objective) + ", stochastic " + std::to_string(sv) +
@@ -656,7 +657,7 @@ diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, 
         best.deterministic = g;
         best.from_warm_start = true;
       }
-    } else if (auto dev = policy::Evaluate(m, g); dev && dev->value_at_start > best.deterministic_value) {
+    } else if (auto dev = policy::Evaluate(m, g, eval); dev && dev->value_at_start > best.deterministic_value) {
       best.deterministic_value = dev->value_at_start;
       g.values.clear();
       for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(dev->V.row(n).transpose());
