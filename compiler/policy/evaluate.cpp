@@ -1,13 +1,14 @@
 #include "policy/evaluate.hpp"
 
 #include <Eigen/SparseCore>
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
+
+#include "solve/discounted_solve.hpp"
 
 namespace ipomdpc::policy {
 
@@ -56,97 +57,6 @@ System BuildSystem(const ir::Model& m, int num_nodes, const std::vector<Weighted
   sys.P.resize(dim, dim);
   sys.P.setFromTriplets(trips.begin(), trips.end());
   return sys;
-}
-
-// Residual of x in (I - gamma P) x = R, as a bound on the max-norm error of x: P is
-// (sub)stochastic, so ||(I - gamma P)^-1||_inf <= 1 / (1 - gamma) and
-//   ||x* - x||_inf <= ||R + gamma P x - x||_inf / (1 - gamma).
-double ResidualBound(const System& sys, double gamma, const Eigen::VectorXd& x) {
-  return (sys.R + gamma * (sys.P * x) - x).lpNorm<Eigen::Infinity>() / (1.0 - gamma);
-}
-
-// The iterative solve of a large system (no horizon, gamma < 1): BiCGSTAB on I - gamma P in
-// chunks of kKrylovChunk iterations, each chunk certified by the residual bound above, with value
-// iteration (a contraction, always converging) taking over when the Krylov method stalls or
-// breaks down. The first chunk always runs, so a cut evaluation has a bound; after it the stop is
-// polled between chunks. Cost per chunk: O(kKrylovChunk nnz(P)), like building P once.
-struct IterativeOutcome {
-  Eigen::VectorXd x;
-  double bound = 0;       ///< certified max-norm error of x
-  bool converged = false; ///< bound <= tolerance
-  bool stopped = false;   ///< cut by the stop (or max_iterations)
-};
-
-IterativeOutcome SolveIteratively(const System& sys, double gamma, const EvaluateOptions& opts) {
-  constexpr int kKrylovChunk = 20;
-  const solve::StopControl* stop = opts.stop;
-  IterativeOutcome out;
-  out.x = sys.R;
-  out.bound = ResidualBound(sys, gamma, out.x);
-  // What rounding leaves of the residual (a few ulps of the largest values, amplified by
-  // 1 / (1 - gamma)): a tolerance below it is met at the floor.
-  const double floor =
-      64 * Eigen::NumTraits<double>::epsilon() * sys.R.lpNorm<Eigen::Infinity>() / ((1.0 - gamma) * (1.0 - gamma));
-  const double tolerance = std::max(opts.tolerance, floor);
-  if (out.bound <= tolerance) {
-    out.converged = true;
-    return out;
-  }
-  const int64_t dim = sys.R.size();
-  RowSparse A(dim, dim);
-  {
-    RowSparse I(dim, dim);
-    I.setIdentity();
-    A = I - gamma * sys.P;
-  }
-  A.makeCompressed();
-  Eigen::BiCGSTAB<RowSparse> krylov;
-  krylov.compute(A);
-  krylov.setTolerance(Eigen::NumTraits<double>::epsilon());
-  krylov.setMaxIterations(kKrylovChunk);
-  bool use_krylov = true;
-  int stalls = 0;
-  int64_t work = 0;  // iterations (Krylov) or sweeps (value iteration) so far
-  for (int64_t chunk = 0;; ++chunk) {
-    if (chunk > 0 && ((stop && stop->ShouldStop()) || work >= opts.max_iterations)) {
-      out.stopped = true;
-      return out;
-    }
-    Eigen::VectorXd y;
-    if (use_krylov) {
-      y = krylov.solveWithGuess(sys.R, out.x);
-      work += std::max<int64_t>(1, krylov.iterations());
-      if (krylov.info() == Eigen::NumericalIssue || !y.allFinite()) {
-        use_krylov = false;
-        continue;
-      }
-    } else {
-      y = out.x;
-      const int64_t sweeps = std::min<int64_t>(kKrylovChunk, std::max<int64_t>(1, opts.max_iterations - work));
-      for (int64_t k = 0; k < sweeps; ++k) y = sys.R + gamma * (sys.P * y);
-      work += sweeps;
-    }
-    const double bound = ResidualBound(sys, gamma, y);
-    // A Krylov chunk that does not halve the residual has stalled; value iteration (rate
-    // gamma per sweep) only when the residual does not go down at all.
-    if (bound >= out.bound || (use_krylov && bound > 0.5 * out.bound)) ++stalls;
-    if (bound < out.bound) {
-      out.x.swap(y);
-      out.bound = bound;
-    }
-    if (out.bound <= tolerance) {
-      out.converged = true;
-      return out;
-    }
-    if (use_krylov && stalls >= 3) {  // breakdown or rounding: value iteration takes over
-      use_krylov = false;
-      stalls = 0;
-    } else if (!use_krylov && stalls >= 8) {
-      // Value iteration no longer lowers the residual: this is the floor of double rounding.
-      out.converged = true;
-      return out;
-    }
-  }
 }
 
 diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_nodes, int start,
@@ -200,7 +110,11 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
   } else if (dim > kDirectMaxDimUnbudgeted || (budgeted && dim > kDirectMaxDim)) {
     // The LU's dense fill-in costs seconds from a few thousand unknowns on, and it can be neither
     // bounded nor interrupted; the iterative solve is certified to the same tolerance.
-    IterativeOutcome it = SolveIteratively(sys, gamma, opts);
+    solve::DiscountedSolveOptions so;
+    so.tolerance = opts.tolerance;
+    so.max_iterations = opts.max_iterations;
+    so.stop = stop;
+    solve::DiscountedSolution it = solve::SolveDiscounted(sys.P, sys.R, gamma, {}, so);
     if (it.stopped) {
       if (!opts.bound_when_cut) return stopped("before it converged");
       error_bound = std::max(it.bound, std::numeric_limits<double>::min());

@@ -1,6 +1,6 @@
 # solve/: every solver consumes an ir::Model and returns a SolveResult (value function + stats).
-add_library(ipomdpc_solve_core STATIC value_function.cpp stop.cpp progress.cpp)
-target_link_libraries(ipomdpc_solve_core PUBLIC ipomdpc_ir PRIVATE ipomdpc_warnings)
+add_library(ipomdpc_solve_core STATIC value_function.cpp stop.cpp progress.cpp worker_pool.cpp discounted_solve.cpp)
+target_link_libraries(ipomdpc_solve_core PUBLIC ipomdpc_ir Threads::Threads PRIVATE ipomdpc_warnings)
 
 # Each solver family builds a library in its own folder (ipomdpc_solve_exact, _point,
 # _controller) and provides Register*Solvers() in <family>/<family>_solvers.hpp.

@@ -13,7 +13,6 @@ add_library(ipomdpc_solve_exact STATIC
   enumeration.cpp
   incremental_pruning.cpp
   witness.cpp
-  worker_pool.cpp
   exact_solvers.cpp
 )
 target_link_libraries(ipomdpc_solve_exact

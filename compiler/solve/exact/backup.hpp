@@ -19,7 +19,7 @@
 #include "ir/model.hpp"
 #include "solve/exact/dominance_lp.hpp"
 #include "solve/exact/prune.hpp"
-#include "solve/exact/worker_pool.hpp"
+#include "solve/worker_pool.hpp"
 #include "solve/stop.hpp"
 
 namespace ipomdpc::solve::exact {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "solve/exact/worker_pool.hpp"
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::exact {
 

@@ -26,6 +26,10 @@
 #include "solve/exact/dominance_lp.hpp"
 #include "solve/stop.hpp"
 
+namespace ipomdpc::solve {
+class WorkerPool;
+}  // namespace ipomdpc::solve
+
 namespace ipomdpc::solve::exact {
 
 /// The index of the best column at b; among columns within a relative 1e-12 of the best, the
@@ -113,7 +117,6 @@ struct PruneResult {
   bool stopped = false;                    ///< StopControl fired; the result is incomplete
 };
 
-class WorkerPool;
 
 /// Prunes of at least this many candidates are split in two halves (see above).
 inline constexpr int kSplitPrune = 2048;

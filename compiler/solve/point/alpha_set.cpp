@@ -116,7 +116,7 @@ double AlphaSet::Value(const SparseBelief& b, BestCache* cache) const {
 BackupResult AlphaSet::Backup(const PointModel& pm, const SparseBelief& b,
                               const std::vector<std::vector<SuccessorRef>>& succ,
                               BestCache* self) const {
-  const int A = pm.num_actions(), Z = pm.num_observations();
+  const int A = pm.num_actions();
   const double g = pm.discount();
   BackupResult out;
   out.q.assign(A, 0.0);
@@ -129,11 +129,12 @@ BackupResult AlphaSet::Backup(const PointModel& pm, const SparseBelief& b,
     Value(b, &fallback);
   }
   if (fallback < 0) fallback = 0;
-  std::vector<int> choice(Z), best_choice(Z);
+  // Only the observations possible at b are named (positions of their best vectors).
+  std::vector<std::pair<int, int>> choice, best_choice;
   int best_a = -1;
   double best_q = -std::numeric_limits<double>::infinity();
   for (int a = 0; a < A; ++a) {
-    std::fill(choice.begin(), choice.end(), fallback);
+    choice.clear();
     double q = pm.Reward(b, a);
     for (size_t k = 0; k < succ[a].size(); ++k) {
       const auto& s = succ[a][k];
@@ -145,19 +146,20 @@ BackupResult AlphaSet::Backup(const PointModel& pm, const SparseBelief& b,
       } else {
         v = Value(*s.b, &pos);
       }
-      choice[s.z] = pos;
+      choice.emplace_back(s.z, pos);
       q += g * s.p * v;
     }
     out.q[a] = q;
     if (q > best_q) {
       best_q = q;
       best_a = a;
-      best_choice = choice;
+      best_choice.swap(choice);
     }
   }
-  std::vector<const Eigen::VectorXd*> per_z(Z);
-  for (int z = 0; z < Z; ++z) per_z[z] = &alphas_[best_choice[z]].v;
-  out.alpha.v = pm.BackupVector(best_a, per_z);
+  std::vector<ObservationChoice> chosen;
+  chosen.reserve(best_choice.size());
+  for (const auto& [z, pos] : best_choice) chosen.push_back({z, &alphas_[pos].v});
+  out.alpha.v = pm.BackupVector(best_a, alphas_[fallback].v, chosen);
   out.alpha.action = best_a;
   out.alpha.witness = b;
   out.value = b.Dot(out.alpha.v);

@@ -52,16 +52,63 @@ double SparseBelief::L1(const SparseBelief& o) const {
   return d;
 }
 
-PointModel::PointModel(const ir::Model& m)
+PointModel::PointModel(const ir::Model& m, int threads)
     : m_(m), S_(m.num_states()), A_(m.num_actions()), Z_(m.num_observations()), gamma_(m.discount) {
   r_.resize(A_);
   for (int a = 0; a < A_; ++a) r_[a] = m.R.col(a);
   r_min_ = m.R.size() ? m.R.minCoeff() : 0;
   r_max_ = m.R.size() ? m.R.maxCoeff() : 0;
+  if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
   scratch_.assign(S_, 0.0);
   mark_.assign(S_, 0);
   bucket_.resize(Z_);
+  zmark_.assign(Z_, 0);
+  slot_.assign(Z_, -1);
   w_.resize(S_);
+}
+
+PointModel::~PointModel() = default;
+
+void PointModel::ForRows(int n, int64_t work, const std::function<void(int, int, int)>& fn) const {
+  // A wake-up of the pool costs some microseconds: below ~10^5 operations one thread is faster.
+  constexpr int64_t kParallelWork = int64_t{1} << 17;
+  if (!pool_ || work < kParallelWork || n < 2) {
+    fn(0, n, 0);
+    return;
+  }
+  const int tasks = std::min(n, 4 * pool_->size());
+  pool_->Run(tasks, [&](int task, int worker) {
+    const int begin = static_cast<int>(static_cast<int64_t>(n) * task / tasks);
+    const int end = static_cast<int>(static_cast<int64_t>(n) * (task + 1) / tasks);
+    fn(begin, end, worker);
+  });
+}
+
+void PointModel::RunTasks(int n, int64_t work, const std::function<void(int, int)>& fn) const {
+  constexpr int64_t kParallelWork = int64_t{1} << 17;
+  if (!pool_ || work < kParallelWork || n < 2) {
+    for (int t = 0; t < n; ++t) fn(t, 0);
+    return;
+  }
+  pool_->Run(n, fn);
+}
+
+void PointModel::MultiplyT(int a, const Eigen::VectorXd& v, Eigen::VectorXd* out) const {
+  const auto& T = m_.T[a];
+  out->resize(S_);
+  const auto* outer = T.outerIndexPtr();
+  const auto* inner = T.innerIndexPtr();
+  const auto* vals = T.valuePtr();
+  const double* x = v.data();
+  double* y = out->data();
+  // Each row summed in its stored order, as Eigen's sparse * dense product does.
+  ForRows(S_, T.nonZeros(), [&](int begin, int end, int) {
+    for (int s = begin; s < end; ++s) {
+      double acc = 0;
+      for (int j = outer[s]; j < outer[s + 1]; ++j) acc += vals[j] * x[inner[j]];
+      y[s] = acc;
+    }
+  });
 }
 
 void PointModel::Successors(const SparseBelief& b, int a, std::vector<Successor>* out) const {
@@ -88,34 +135,44 @@ void PointModel::Successors(const SparseBelief& b, int a, std::vector<Successor>
   const auto* oo = O.outerIndexPtr();
   const auto* oi = O.innerIndexPtr();
   const auto* ov = O.valuePtr();
-  for (int z = 0; z < Z_; ++z) bucket_[z].clear();
+  ztouched_.clear();
   for (int s2 : touched_) {
     double t = scratch_[s2];
     scratch_[s2] = 0;
     mark_[s2] = 0;
     if (t <= 0) continue;
     for (int j = oo[s2]; j < oo[s2 + 1]; ++j)
-      if (ov[j] > 0) bucket_[oi[j]].emplace_back(s2, t * ov[j]);
+      if (ov[j] > 0) {
+        const int z = oi[j];
+        if (!zmark_[z]) {
+          zmark_[z] = 1;
+          ztouched_.push_back(z);
+        }
+        bucket_[z].emplace_back(s2, t * ov[j]);
+      }
   }
-  for (int z = 0; z < Z_; ++z) {
+  std::sort(ztouched_.begin(), ztouched_.end());
+  for (int z : ztouched_) {
     auto& bk = bucket_[z];
-    if (bk.empty()) continue;
+    zmark_[z] = 0;
     double p = 0;
     for (auto& e : bk) p += e.second;
-    if (p <= 1e-14) continue;
-    Successor s;
-    s.z = z;
-    s.p = p;
-    s.b.idx.reserve(bk.size());
-    s.b.val.reserve(bk.size());
-    double inv = 1.0 / p;
-    for (auto& e : bk) {
-      double x = e.second * inv;
-      if (!(x > 0)) continue;  // underflow: keep supports strictly positive
-      s.b.idx.push_back(e.first);
-      s.b.val.push_back(x);
+    if (p > 1e-14) {
+      Successor s;
+      s.z = z;
+      s.p = p;
+      s.b.idx.reserve(bk.size());
+      s.b.val.reserve(bk.size());
+      double inv = 1.0 / p;
+      for (auto& e : bk) {
+        double x = e.second * inv;
+        if (!(x > 0)) continue;  // underflow: keep supports strictly positive
+        s.b.idx.push_back(e.first);
+        s.b.val.push_back(x);
+      }
+      out->push_back(std::move(s));
     }
-    out->push_back(std::move(s));
+    bk.clear();
   }
   // Observation probabilities summing to 1 up to rounding: renormalise.
   double total = 0;
@@ -124,18 +181,25 @@ void PointModel::Successors(const SparseBelief& b, int a, std::vector<Successor>
     for (auto& s : *out) s.p /= total;
 }
 
-Eigen::VectorXd PointModel::BackupVector(int a,
-                                         const std::vector<const Eigen::VectorXd*>& alpha_per_z) const {
+Eigen::VectorXd PointModel::BackupVector(int a, const Eigen::VectorXd& fallback,
+                                         const std::vector<ObservationChoice>& chosen) const {
+  for (size_t k = 0; k < chosen.size(); ++k) slot_[chosen[k].z] = static_cast<int32_t>(k);
   const auto& O = m_.O[a];
   const auto* oo = O.outerIndexPtr();
   const auto* oi = O.innerIndexPtr();
   const auto* ov = O.valuePtr();
+  const double* f = fallback.data();
   for (int s2 = 0; s2 < S_; ++s2) {
     double w = 0;
-    for (int j = oo[s2]; j < oo[s2 + 1]; ++j) w += ov[j] * (*alpha_per_z[oi[j]])[s2];
+    for (int j = oo[s2]; j < oo[s2 + 1]; ++j) {
+      const int32_t k = slot_[oi[j]];
+      w += ov[j] * (k < 0 ? f[s2] : (*chosen[k].alpha)[s2]);
+    }
     w_[s2] = w;
   }
-  Eigen::VectorXd g = m_.T[a] * w_;
+  for (const auto& c : chosen) slot_[c.z] = -1;
+  Eigen::VectorXd g;
+  MultiplyT(a, w_, &g);
   g *= gamma_;
   g += r_[a];
   return g;

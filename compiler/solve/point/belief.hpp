@@ -5,12 +5,20 @@
 // Beliefs are sparse (sorted state indices + probabilities): on large models (RockSample[7,8],
 // 12,545 states) a reachable belief has a few hundred nonzeros. Alpha vectors stay dense: they
 // are the result of T_a times a dense vector and are dense in general.
+//
+// Nothing here costs O(|Z|) per call: a belief's successors are found from the rows of T_a and
+// O_a that its support reaches (search_and_safety has 1,920 observations of which a successor
+// belief reaches about 3), and a backup names only the observations that are possible at its
+// belief (every other observation takes one fallback vector).
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include "ir/model.hpp"
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -40,10 +48,20 @@ struct Successor {
   SparseBelief b;
 };
 
-/// The model as the point-based solvers use it. Not thread-safe (scratch buffers).
+/// The vector a backup takes for observation z (the others take the fallback).
+struct ObservationChoice {
+  int z = 0;
+  const Eigen::VectorXd* alpha = nullptr;
+};
+
+/// The model as the point-based solvers use it. Not thread-safe (scratch buffers); its own
+/// parallel loops (ForRows) use per-worker scratch.
 class PointModel {
  public:
-  explicit PointModel(const ir::Model& m);
+  /// `threads`: workers for the dense kernels (T_a w, the bound sweeps) of large models; the
+  /// results are the same bytes for every thread count (each row is computed by the same code).
+  explicit PointModel(const ir::Model& m, int threads = 1);
+  ~PointModel();
   const ir::Model& model() const { return m_; }
   int num_states() const { return S_; }
   int num_actions() const { return A_; }
@@ -55,13 +73,26 @@ class PointModel {
   double MaxReward() const { return r_max_; }
 
   /// tau(b, a, z) for every z with P(z | b, a) > 0, in increasing z. Probabilities sum to 1.
+  /// Cost: the nonzeros of the rows of T_a at supp(b) and of O_a at the states they reach.
   void Successors(const SparseBelief& b, int a, std::vector<Successor>* out) const;
 
-  /// R_a + gamma * T_a * sum_z O_a(., z) .* alpha_z, where alpha_per_z[z] is the vector chosen
-  /// for observation z (never null).
-  Eigen::VectorXd BackupVector(int a, const std::vector<const Eigen::VectorXd*>& alpha_per_z) const;
+  /// R_a + gamma * T_a * sum_z O_a(., z) .* alpha_z, where alpha_z is the vector `chosen` names
+  /// for z, or `fallback` for every z it does not name. Cost O(nnz O_a + nnz T_a + |chosen|).
+  Eigen::VectorXd BackupVector(int a, const Eigen::VectorXd& fallback,
+                               const std::vector<ObservationChoice>& chosen) const;
 
-  /// gamma * T_a * (O_a(., z) .* v) for one z (used by the bound computations).
+  /// out = T_a * v, rows split over the workers when T_a is large.
+  void MultiplyT(int a, const Eigen::VectorXd& v, Eigen::VectorXd* out) const;
+
+  /// Runs fn(begin, end, worker) over consecutive ranges of [0, n) that together cover it, on
+  /// the workers when `work` (an estimate of the loop's operations) makes that worth a wake-up.
+  /// fn must write only rows in its range (and worker-private scratch `worker` < workers()).
+  void ForRows(int n, int64_t work, const std::function<void(int, int, int)>& fn) const;
+  /// Runs fn(task, worker) for every task in [0, n), on the workers when `work` (operations in
+  /// all) makes that worth it. Tasks must write only their own results.
+  void RunTasks(int n, int64_t work, const std::function<void(int, int)>& fn) const;
+  int workers() const { return pool_ ? pool_->size() : 1; }
+
   const ir::SparseMatrix& T(int a) const { return m_.T[a]; }
   const ir::SparseMatrix& O(int a) const { return m_.O[a]; }
 
@@ -71,10 +102,14 @@ class PointModel {
   double gamma_;
   std::vector<Eigen::VectorXd> r_;
   double r_min_ = 0, r_max_ = 0;
+  std::unique_ptr<WorkerPool> pool_;
   mutable std::vector<double> scratch_;
   mutable std::vector<char> mark_;
   mutable std::vector<int32_t> touched_;
-  mutable std::vector<std::vector<std::pair<int32_t, double>>> bucket_;
+  mutable std::vector<std::vector<std::pair<int32_t, double>>> bucket_;  ///< per z, touched only
+  mutable std::vector<char> zmark_;
+  mutable std::vector<int32_t> ztouched_;
+  mutable std::vector<int32_t> slot_;  ///< per z: index into a backup's `chosen`, or -1
   mutable Eigen::VectorXd w_;
 };
 

@@ -7,11 +7,12 @@
 #include <limits>
 
 #include "solve/point/belief_tree.hpp"
+#include "solve/point/point_common.hpp"
 
 namespace ipomdpc::solve::point {
 
 BeliefSetState::BeliefSetState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
-    : pm_(m), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
+    : pm_(m, PointThreads(opts)), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
       observer_(opts.observer) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   Add(SparseBelief::FromDense(m.start));

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "solve/point/bounds.hpp"
+#include "solve/point/point_common.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -21,7 +22,7 @@ Eigen::VectorXd CornerMax(const std::vector<Eigen::VectorXd>& v) {
 
 SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : m_(m),
-      pm_(m),
+      pm_(m, PointThreads(opts)),
       stop_(stop),
       precision_(opts.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),

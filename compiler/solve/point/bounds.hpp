@@ -3,9 +3,10 @@
 //   Upper: MDP value iteration (V_MDP . b), QMDP (max_a Q_MDP(., a) . b), and the fast informed
 //          bound FIB (Hauskrecht 2000): alpha_a = R_a + gamma sum_z max_a' T_a O_a,z alpha_a'.
 //   Lower: the best blind policy (always the same action; Hauskrecht 1997).
-// Every iteration starts from a constant that is itself a bound (R_max / (1 - gamma) above,
-// R_min / (1 - gamma) below) and the operators are monotone, so every iterate is a valid bound,
-// converged or not; iteration stops at `tolerance` (sup-norm change) or `max_iterations`.
+// MDP and blind iterations start from a constant that is itself a bound (R_max / (1 - gamma)
+// above, R_min / (1 - gamma) below), the FIB from QMDP, and the operators are monotone, so every
+// iterate is a valid bound, converged or not (MDP >= QMDP >= FIB at every iterate); iteration
+// stops at `tolerance` (sup-norm change), `max_iterations` or the stop.
 
 #include <Eigen/Core>
 #include <vector>
@@ -36,9 +37,11 @@ Eigen::VectorXd MdpValues(const PointModel& pm, const BoundOptions& opts = {},
                           const StopControl* stop = nullptr);
 /// QMDP: Q_MDP(., a) = R_a + gamma T_a V_MDP.
 ActionVectors QmdpVectors(const PointModel& pm, const Eigen::VectorXd& v_mdp);
-/// The fast informed bound.
+/// The fast informed bound, iterated from `start` (upper-bounding vectors, one per action) or,
+/// without it, from QMDP; every iterate is an upper bound no higher than its start. Cost per
+/// sweep O(sum_a nnz(T_a) x (nonzeros per row of O_a) x |A|), independent of |Z|.
 ActionVectors FibVectors(const PointModel& pm, const BoundOptions& opts = {},
-                         const StopControl* stop = nullptr);
+                         const StopControl* stop = nullptr, const ActionVectors* start = nullptr);
 /// The value of always taking action a, per action (a lower bound: max_a alpha_a . b).
 ActionVectors BlindPolicyVectors(const PointModel& pm, const BoundOptions& opts = {},
                                  const StopControl* stop = nullptr);
@@ -51,6 +54,6 @@ struct InitialBounds {
   int fib_iterations = 0, blind_iterations = 0;
   double fib_residual = 0, blind_residual = 0;
 };
-InitialBounds ComputeInitialBounds(const ir::Model& m, const StopControl* stop = nullptr);
+InitialBounds ComputeInitialBounds(const ir::Model& m, const StopControl* stop = nullptr, int threads = 1);
 
 }  // namespace ipomdpc::solve::point

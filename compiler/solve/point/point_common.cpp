@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace ipomdpc::solve::point {
@@ -24,6 +25,10 @@ double TrialEpsilon(double gap, double precision, int trial) {
     return r;
   }();
   return std::max(precision, ratios[static_cast<size_t>(trial) % ratios.size()] * gap);
+}
+
+int PointThreads(const SolverOptions& opts) {
+  return opts.threads > 0 ? opts.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m) {

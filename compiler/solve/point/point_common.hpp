@@ -6,8 +6,12 @@
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::point {
+
+/// Worker threads for the point-based solvers' kernels: --threads, 0 meaning every core.
+int PointThreads(const SolverOptions& opts);
 
 /// An error when the model does not suit the point-based solvers (discount must be < 1).
 std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m);

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-namespace ipomdpc::solve::exact {
+namespace ipomdpc::solve {
 
 class WorkerPool {
  public:

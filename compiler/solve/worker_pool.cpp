@@ -1,6 +1,6 @@
-#include "solve/exact/worker_pool.hpp"
+#include "solve/worker_pool.hpp"
 
-namespace ipomdpc::solve::exact {
+namespace ipomdpc::solve {
 
 WorkerPool::WorkerPool(int threads) {
   for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { Work(w); });
