@@ -1,8 +1,21 @@
 #include "parse/ipomdp/parser.hpp"
 
+#include <cstddef>
 #include <cstdlib>
 #include <string>
 #include <tao/pegtl/contrib/parse_tree.hpp>
+#include <vector>
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define IPOMDPC_ASAN 1
+#endif
+#elif defined(__SANITIZE_ADDRESS__)
+#define IPOMDPC_ASAN 1
+#endif
+#ifdef IPOMDPC_ASAN
+#include <sanitizer/asan_interface.h>
+#endif
 
 #include "ipomdp_grammar.hpp"
 
@@ -12,7 +25,84 @@ namespace {
 
 namespace pegtl = tao::pegtl;
 namespace g = ipomdpc::grammar;
-using Node = pegtl::parse_tree::node;
+
+// The parse tree makes a node for every rule it tries that may hold a selected rule, about one
+// per input byte, and drops most of them at once (the alternative failed). They come from a free
+// list that lives for one Parse() instead of from the heap: parsing models/tiger.ipomdp made
+// 1,896 of its 3,294 heap allocations for nodes, and allocation was most of the parser's time
+// (more so under AddressSanitizer). A free node is poisoned under AddressSanitizer, so a use
+// after free is still reported.
+class NodePool {
+ public:
+  NodePool() : prev_(current_) { current_ = this; }
+  ~NodePool();
+  NodePool(const NodePool&) = delete;
+  NodePool& operator=(const NodePool&) = delete;
+
+  /// The pool of the Parse() running on this thread, or null.
+  static NodePool* current() { return current_; }
+  void* Get();
+  void Put(void* p);
+
+ private:
+  struct FreeNode {
+    FreeNode* next;
+  };
+  FreeNode* free_ = nullptr;
+  std::vector<void*> blocks_;
+  NodePool* prev_;
+  static thread_local NodePool* current_;
+};
+thread_local NodePool* NodePool::current_ = nullptr;
+
+struct Node : pegtl::parse_tree::basic_node<Node> {
+  // Every node is made and destroyed inside Parse(), while its pool is current.
+  static void* operator new(size_t size) {
+    NodePool* pool = NodePool::current();
+    return pool && size == sizeof(Node) ? pool->Get() : ::operator new(size);
+  }
+  static void operator delete(void* p, size_t size) noexcept {
+    NodePool* pool = NodePool::current();
+    if (pool && size == sizeof(Node)) pool->Put(p);
+    else ::operator delete(p);
+  }
+};
+
+constexpr size_t kNodesPerBlock = 256;
+constexpr size_t kBlockBytes = kNodesPerBlock * sizeof(Node);
+
+NodePool::~NodePool() {
+  current_ = prev_;
+  for (void* b : blocks_) {
+#ifdef IPOMDPC_ASAN
+    ASAN_UNPOISON_MEMORY_REGION(b, kBlockBytes);
+#endif
+    ::operator delete(b);
+  }
+}
+
+void* NodePool::Get() {
+  if (!free_) {
+    char* block = static_cast<char*>(::operator new(kBlockBytes));
+    blocks_.push_back(block);
+    for (size_t i = kNodesPerBlock; i-- > 0;) Put(block + i * sizeof(Node));
+  }
+  FreeNode* f = free_;
+#ifdef IPOMDPC_ASAN
+  ASAN_UNPOISON_MEMORY_REGION(f, sizeof(Node));
+#endif
+  free_ = f->next;
+  return f;
+}
+
+void NodePool::Put(void* p) {
+  auto* f = static_cast<FreeNode*>(p);
+  f->next = free_;
+  free_ = f;
+#ifdef IPOMDPC_ASAN
+  ASAN_POISON_MEMORY_REGION(f, sizeof(Node));
+#endif
+}
 
 // The rules that become nodes of the parse tree; everything else (tokens, keywords, spacing,
 // the req_* wrappers) is dropped.
@@ -42,7 +132,11 @@ class Converter {
   Converter(std::shared_ptr<const diag::SourceFile> source, size_t base)
       : source_(std::move(source)), base_(base) {}
 
-  ast::Location Loc(const Node& n) const { return ast::Location{source_, base_ + n.begin().byte}; }
+  // Byte offsets straight from the node's iterators: n.begin()/end() build a pegtl::position,
+  // which copies the file name into a std::string (a heap allocation for most paths).
+  static size_t Begin(const Node& n) { return n.m_begin.byte; }
+  static size_t End(const Node& n) { return n.m_end.byte; }
+  ast::Location Loc(const Node& n) const { return ast::Location{source_, base_ + Begin(n)}; }
 
   // The source text of [begin, end) without the spacing and comments the last token ate.
   // Expressions hold no '#' and no strings, so a '#' on the last line starts a comment.
@@ -57,16 +151,21 @@ class Converter {
       s.resize(hash);
     }
   }
-  std::string Trimmed(const Node& n) const { return Text(base_ + n.begin().byte, base_ + n.end().byte); }
+  std::string Trimmed(const Node& n) const { return Text(base_ + Begin(n), base_ + End(n)); }
 
   ast::Name NameOf(const Node& n) const { return ast::Name{std::string(n.string_view()), Loc(n)}; }
 
   ast::ExprPtr Expr(const Node& n) const {
+    // Levels that only wrap one child (every expression passes through each precedence level)
+    // are the child's expression: return it before making a node and copying text for them.
+    if (n.is_type<g::expr>() || n.is_type<g::condition>()) return Expr(*n.children.at(0));
+    if (n.children.size() == 1 && (n.is_type<g::mul_expr>() || n.is_type<g::add_expr>() || n.is_type<g::cmp_expr>() ||
+                                   n.is_type<g::and_expr>() || n.is_type<g::or_expr>()))
+      return Expr(*n.children[0]);
     auto e = std::make_shared<ast::Expr>();
     e->loc = Loc(n);
     e->begin = Loc(n);
     e->text = Trimmed(n);
-    if (n.is_type<g::expr>() || n.is_type<g::condition>()) return Expr(*n.children.at(0));
     if (n.is_type<g::number>()) {
       e->kind = ast::Expr::Kind::kNumber;
       e->number = std::strtod(std::string(n.string_view()).c_str(), nullptr);
@@ -95,7 +194,7 @@ class Converter {
         b->begin = Loc(n);
         b->op = Trimmed(*n.children[i]);
         b->args = {acc, Expr(*n.children[i + 1])};
-        b->text = Text(base_ + n.begin().byte, base_ + n.children[i + 1]->end().byte);
+        b->text = Text(base_ + Begin(n), base_ + End(*n.children[i + 1]));
         acc = b;
       }
       return acc;
@@ -109,7 +208,7 @@ class Converter {
         b->begin = Loc(n);
         b->op = op;
         b->args = {acc, Expr(*n.children[i])};
-        b->text = Text(base_ + n.begin().byte, base_ + n.children[i]->end().byte);
+        b->text = Text(base_ + Begin(n), base_ + End(*n.children[i]));
         acc = b;
       }
       return acc;
@@ -290,9 +389,10 @@ diag::Expected<ast::File> Parse(std::shared_ptr<const diag::SourceFile> source) 
   }
   const size_t base = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
   pegtl::memory_input<> in(text.data() + base, text.size() - base, source->name());
+  NodePool pool;  // declared before `root`: every node is gone before the pool
   std::unique_ptr<Node> root;
   try {
-    root = pegtl::parse_tree::parse<g::file, Selector, pegtl::nothing, g::Control>(in);
+    root = pegtl::parse_tree::parse<g::file, Node, Selector, pegtl::nothing, g::Control>(in);
   } catch (const pegtl::parse_error& e) {
     size_t offset = base + (e.positions().empty() ? 0 : e.positions().front().byte);
     return diag::Error(diag::Location{source, offset}, std::string(e.message()));
