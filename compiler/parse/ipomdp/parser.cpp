@@ -143,7 +143,10 @@ class Converter {
   std::string Text(size_t begin, size_t end) const {
     std::string s = source_->text().substr(begin, end - begin);
     for (;;) {
-      while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\n' || s.back() == '\r'))
+      // Every character grammar::ws eats (pegtl::space): a form feed left in an operator's text
+      // made it unknown to sema (found by fuzz_ipomdp_sema).
+      while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\n' || s.back() == '\r' ||
+                            s.back() == '\v' || s.back() == '\f'))
         s.pop_back();
       size_t line = s.rfind('\n');
       size_t hash = s.find('#', line == std::string::npos ? 0 : line);

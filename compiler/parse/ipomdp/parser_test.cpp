@@ -106,6 +106,17 @@ TEST(IpomdpParser, ByteOrderMarkAndCrlf) {
   EXPECT_EQ(ErrorOf("\xEF\xBB\xBFmodel\r\n"), "t.ipomdp:2:1: error: expected a name\n\n^\n");
 }
 
+// Form feeds and vertical tabs are spacing too: an operator's and an expression's text leave
+// them out (a "==\f" operator crashed sema, fuzz_ipomdp_sema).
+TEST(IpomdpParser, TextsLeaveOutEverySpacing) {
+  auto f = ParseText("discount 1 ==\f\v 1\f\v\nhorizon 2 *\v 3\f");
+  ASSERT_TRUE(f.ok()) << diag::Render(f.error());
+  EXPECT_EQ(f->discount->op, "==");
+  EXPECT_EQ(f->discount->text, "1 ==\f\v 1");
+  EXPECT_EQ(f->horizon->op, "*");
+  EXPECT_EQ(f->horizon->text, "2 *\v 3");
+}
+
 TEST(IpomdpParser, EmptyFileIsEmptyModel) {
   auto f = ParseText("  # nothing\n");
   ASSERT_TRUE(f.ok());
