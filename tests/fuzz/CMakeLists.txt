@@ -1,11 +1,12 @@
 # Fuzz targets (libFuzzer), one per front-end stage / reader / runtime, and their replay tests.
 #
 # IPOMDPC_FUZZ=ON (clang only): the targets link libFuzzer (-fsanitize=fuzzer); scripts/fuzz runs
-# each for a while from its seed corpus. Build the rest of the project with
+# each for a while from its corpus and seeds. Build the rest of the project with
 # -fsanitize=fuzzer-no-link for coverage feedback (scripts/sanitize does, with ASan + UBSan).
 # Without it (every other build) each target is linked with fuzz_main.cpp, a replay driver.
 # Either way CTest replays, per target, its regression inputs (tests/fuzz/regressions/<target>/,
-# one file per crash or hang found and fixed) and its seed corpus.
+# one file per crash or hang found and fixed), its minimised corpus (tests/fuzz/corpus/<target>/,
+# from scripts/fuzz --long and --merge) and its seeds.
 if(NOT TARGET ipomdpc::ipomdpc OR NOT TARGET ipomdpc_sema OR NOT TARGET ipomdpc_policy)
   return()  # the runtime target needs the compiler to emit its tables
 endif()
