@@ -24,6 +24,7 @@
 #include "solve/progress.hpp"
 #include "solve/solver.hpp"
 #include "solve/stop.hpp"
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::driver {
 
@@ -82,6 +83,7 @@ int Run(SolveCommand& c) {
     if (c.merge_tolerance >= 0) co.merge_tolerance = c.merge_tolerance;
     co.eval.horizon = opts.horizon ? opts.horizon : m.horizon;
     co.eval.stop = &budget;
+    co.eval.threads = solve::ResolveThreads(opts.threads);
     auto certified = policy::Certify(m, r.value_function, co);
     if (!certified) return ReportError(certified.error());
     // In text mode the summary's "merge:" line below says what Certify's merge note says: the

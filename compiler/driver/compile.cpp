@@ -9,6 +9,7 @@
 #include "emit/graph_emitters.hpp"
 #include "emit/header_emitter.hpp"
 #include "policy/certify.hpp"
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::driver {
 
@@ -81,6 +82,7 @@ diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& 
   policy::EvaluateOptions eo;
   eo.horizon = so.horizon ? so.horizon : m.horizon;
   eo.stop = &budget;
+  eo.threads = solve::ResolveThreads(so.threads);
   // (policy/certify.hpp: Extract -> Minimize, merging within --merge-tolerance -> Evaluate)
   policy::CertifyOptions co;
   co.merge_tolerance = opts.merge_tolerance;

@@ -7,6 +7,7 @@ add_library(ipomdpc_policy STATIC
   extract.cpp
   graph_json.cpp
   minimize.cpp
+  visits.cpp
   policy_file.cpp
   pomdp_solve_files.cpp
   simulate.cpp

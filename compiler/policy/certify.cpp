@@ -40,7 +40,17 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
 
   EvaluateOptions eo = opts.eval;
   eo.bound_when_cut = true;
-  auto ev = Evaluate(m, out.graph, eo);
+  const int64_t dim = static_cast<int64_t>(out.graph.num_nodes()) * m.num_states();
+  diag::Expected<Evaluation> ev = diag::Error("not evaluated");
+  if (!opts.merge_tolerance && out.extract.evaluated && dim > kDirectMaxDimUnbudgeted) {
+    // A large graph: minimization kept the extracted graph's exact value (an equivalent graph),
+    // so its evaluation, iterative and certified, is not repeated.
+    Evaluation same;
+    same.value_at_start = out.extract.certified_value;
+    ev = same;
+  } else {
+    ev = Evaluate(m, out.graph, eo);
+  }
   auto sense = [&](double v) { return ir::FormatDouble(m.values == ir::Values::kCost ? -v : v); };
   if (ev && ev->error_bound > 0) {
     // Cut: no certified value, but bounds on it (the values handed on are the extraction's).

@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 
+#include "policy/visits.hpp"
 #include "solve/discounted_solve.hpp"
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::policy {
 
@@ -107,19 +110,6 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
       bound = factor * delta;
       if (bound <= opts.tolerance) break;
     }
-  } else if (dim > kDirectMaxDimUnbudgeted || (budgeted && dim > kDirectMaxDim)) {
-    // The LU's dense fill-in costs seconds from a few thousand unknowns on, and it can be neither
-    // bounded nor interrupted; the iterative solve is certified to the same tolerance.
-    solve::DiscountedSolveOptions so;
-    so.tolerance = opts.tolerance;
-    so.max_iterations = opts.max_iterations;
-    so.stop = stop;
-    solve::DiscountedSolution it = solve::SolveDiscounted(sys.P, sys.R, gamma, {}, so);
-    if (it.stopped) {
-      if (!opts.bound_when_cut) return stopped("before it converged");
-      error_bound = std::max(it.bound, std::numeric_limits<double>::min());
-    }
-    x = std::move(it.x);
   } else {
     ColSparse A(dim, dim);
     {
@@ -147,6 +137,198 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
   for (int n = 0; n < num_nodes; ++n)
     for (int s = 0; s < S; ++s) ev.V(n, s) = x[static_cast<int64_t>(n) * S + s];
   ev.value_at_start = num_nodes > 0 ? ev.V.row(start).dot(m.start) : 0.0;
+  return ev;
+}
+
+// Whether Evaluate solves iteratively without forming the system (see evaluate.hpp): large
+// systems, or under a deadline those over kDirectMaxDim unknowns, with no horizon and gamma < 1.
+bool MatrixFree(const ir::Model& m, int64_t dim, const EvaluateOptions& opts) {
+  if (opts.iterative || opts.horizon || m.discount >= 1.0) return false;
+  const bool budgeted = opts.stop && (opts.stop->HasDeadline() || solve::StopControl::Interrupted());
+  return dim > kDirectMaxDimUnbudgeted || (budgeted && dim > kDirectMaxDim);
+}
+
+// Largest row sum of the controller's transition (T's rows times O's, at least 1).
+double TransitionMass(const ir::Model& m) {
+  double mt = 1, mo = 1;
+  for (int a = 0; a < m.num_actions(); ++a) {
+    for (int s = 0; s < m.num_states(); ++s) {
+      double t = 0, o = 0;
+      for (ir::SparseMatrix::InnerIterator it(m.T[a], s); it; ++it) t += it.value();
+      for (ir::SparseMatrix::InnerIterator it(m.O[a], s); it; ++it) o += it.value();
+      mt = std::max(mt, t);
+      mo = std::max(mo, o);
+    }
+  }
+  return mt * mo;
+}
+
+// The controller's value without its matrix: (P x)(n, s) = sum_a psi(n, a) sum_s' T_a(s, s')
+// y_na(s'), y_na(s') = sum_z O_a(s', z) sum_n' eta(n, a, z, n') x(n', s'), node by node (one
+// O pass and one T_a product per node and action, no storage), in parallel over nodes.
+diag::Expected<Evaluation> SolveMatrixFree(const ir::Model& m, int num_nodes, int start,
+                                           const std::vector<Weighted>& actions,
+                                           const std::vector<Weighted>& succ, const EvaluateOptions& opts,
+                                           const Eigen::VectorXd& guess = {}) {
+  const int S = m.num_states(), A = m.num_actions(), Z = m.num_observations();
+  const int64_t dim = static_cast<int64_t>(num_nodes) * S;
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(dim);
+  for (int n = 0; n < num_nodes; ++n)
+    for (const auto& [a, pa] : actions[n])
+      if (pa > 0)
+        for (int s = 0; s < S; ++s) R[static_cast<int64_t>(n) * S + s] += pa * m.R(s, a);
+  const int threads = std::max(1, opts.threads);
+  std::unique_ptr<solve::WorkerPool> pool;
+  if (threads > 1 && num_nodes > 1) pool = std::make_unique<solve::WorkerPool>(threads);
+  std::vector<std::vector<double>> scratch(threads, std::vector<double>(S));
+  auto node_rows = [&](int n, const double* x, double* out, std::vector<double>& y) {
+    double* row = out + static_cast<int64_t>(n) * S;
+    std::fill(row, row + S, 0.0);
+    for (const auto& [a, pa] : actions[n]) {
+      if (pa <= 0) continue;
+      const auto& T = m.T[a];
+      const auto& O = m.O[a];
+      const auto* oo = O.outerIndexPtr();
+      const auto* oi = O.innerIndexPtr();
+      const auto* ov = O.valuePtr();
+      for (int s2 = 0; s2 < S; ++s2) {
+        double w = 0;
+        for (int k = oo[s2]; k < oo[s2 + 1]; ++k) {
+          const auto& next = succ[(static_cast<size_t>(n) * A + a) * Z + oi[k]];
+          double xs = 0;
+          for (const auto& [n2, pn] : next) xs += pn * x[static_cast<int64_t>(n2) * S + s2];
+          w += ov[k] * xs;
+        }
+        y[s2] = w;
+      }
+      const auto* to = T.outerIndexPtr();
+      const auto* ti = T.innerIndexPtr();
+      const auto* tv = T.valuePtr();
+      for (int s = 0; s < S; ++s) {
+        double acc = 0;
+        for (int j = to[s]; j < to[s + 1]; ++j) acc += tv[j] * y[ti[j]];
+        row[s] += pa * acc;
+      }
+    }
+  };
+  solve::ApplyFn apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd* out) {
+    out->resize(dim);
+    if (!pool) {
+      for (int n = 0; n < num_nodes; ++n) node_rows(n, x.data(), out->data(), scratch[0]);
+      return;
+    }
+    pool->Run(num_nodes, [&](int n, int worker) { node_rows(n, x.data(), out->data(), scratch[worker]); });
+  };
+  solve::DiscountedSolveOptions so;
+  so.tolerance = opts.tolerance;
+  so.max_iterations = opts.max_iterations;
+  so.stop = opts.stop;
+  solve::DiscountedSolution sol = solve::SolveDiscounted(apply, TransitionMass(m), R, m.discount, guess, so);
+  Evaluation ev;
+  if (sol.stopped) {
+    if (!opts.bound_when_cut)
+      return diag::Error(std::string("policy evaluation stopped by ") +
+                         (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                         " before it converged");
+    ev.error_bound = std::max(sol.bound, std::numeric_limits<double>::min());
+  }
+  ev.residual = sol.residual;
+  ev.guess_residual = guess.size() > 0 ? sol.guess_residual : -1;
+  ev.V.resize(num_nodes, S);
+  for (int n = 0; n < num_nodes; ++n)
+    for (int s = 0; s < S; ++s) ev.V(n, s) = sol.x[static_cast<int64_t>(n) * S + s];
+  ev.value_at_start = num_nodes > 0 ? ev.V.row(start).dot(m.start) : 0.0;
+  return ev;
+}
+
+
+// The stacked value vectors of a graph that carries them (the solver's), as a starting point.
+Eigen::VectorXd ValuesOf(const PolicyGraph& g, int S) {
+  if (g.values.size() != static_cast<size_t>(g.num_nodes())) return {};
+  Eigen::VectorXd x(static_cast<int64_t>(g.num_nodes()) * S);
+  for (int n = 0; n < g.num_nodes(); ++n) {
+    if (g.values[n].size() != S) return {};
+    x.segment(static_cast<int64_t>(n) * S, S) = g.values[n];
+  }
+  return x;
+}
+
+// The graph's values at its visited pairs only (visits.hpp): the same linear system restricted to
+// the pairs reached from b0, which is closed under the graph's transitions, solved iteratively
+// without forming it (from the graph's own values when it has them: a point-based solver's plans
+// are their own fixed point, so the first residual already certifies them). Unvisited pairs keep
+// the graph's values (or 0): Evaluation::visited_pairs says how many were evaluated.
+diag::Expected<Evaluation> SolveVisited(const ir::Model& m, const PolicyGraph& g, const Visits& v,
+                                        const EvaluateOptions& opts) {
+  const int S = m.num_states();
+  const int64_t n_pairs = static_cast<int64_t>(v.pairs.size());
+  Eigen::VectorXd R(n_pairs), guess;
+  for (int64_t i = 0; i < n_pairs; ++i) R[i] = m.R(v.pairs[i].second, g.action[v.pairs[i].first]);
+  const Eigen::VectorXd values = ValuesOf(g, S);
+  if (values.size() > 0) {
+    guess.resize(n_pairs);
+    for (int64_t i = 0; i < n_pairs; ++i)
+      guess[i] = values[static_cast<int64_t>(v.pairs[i].first) * S + v.pairs[i].second];
+  }
+  const int threads = std::max(1, opts.threads);
+  std::unique_ptr<solve::WorkerPool> pool;
+  if (threads > 1) pool = std::make_unique<solve::WorkerPool>(threads);
+  auto rows = [&](const double* x, double* out, int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      const auto [n, s] = v.pairs[i];
+      const int a = g.action[n];
+      const auto& T = m.T[a];
+      const auto& O = m.O[a];
+      double acc = 0;
+      for (int j = T.outerIndexPtr()[s]; j < T.outerIndexPtr()[s + 1]; ++j) {
+        const double t = T.valuePtr()[j];
+        if (!(t > 0)) continue;
+        const int s2 = T.innerIndexPtr()[j];
+        double w = 0;
+        for (int k = O.outerIndexPtr()[s2]; k < O.outerIndexPtr()[s2 + 1]; ++k) {
+          const double o = O.valuePtr()[k];
+          if (!(o > 0)) continue;
+          const int n2 = g.Next(n, O.innerIndexPtr()[k]);
+          w += o * x[v.index[static_cast<size_t>(n2) * S + s2]];
+        }
+        acc += t * w;
+      }
+      out[i] = acc;
+    }
+  };
+  constexpr int64_t kChunk = 4096;
+  const int tasks = static_cast<int>((n_pairs + kChunk - 1) / kChunk);
+  solve::ApplyFn apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd* out) {
+    out->resize(n_pairs);
+    if (!pool || tasks < 2) {
+      rows(x.data(), out->data(), 0, n_pairs);
+      return;
+    }
+    pool->Run(tasks, [&](int task, int) {
+      rows(x.data(), out->data(), task * kChunk, std::min(n_pairs, (task + 1) * kChunk));
+    });
+  };
+  solve::DiscountedSolveOptions so;
+  so.tolerance = opts.tolerance;
+  so.max_iterations = opts.max_iterations;
+  so.stop = opts.stop;
+  solve::DiscountedSolution sol = solve::SolveDiscounted(apply, TransitionMass(m), R, m.discount, guess, so);
+  Evaluation ev;
+  if (sol.stopped) {
+    if (!opts.bound_when_cut)
+      return diag::Error(std::string("policy evaluation stopped by ") +
+                         (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                         " before it converged");
+    ev.error_bound = std::max(sol.bound, std::numeric_limits<double>::min());
+  }
+  ev.residual = sol.residual;
+  ev.guess_residual = guess.size() > 0 ? sol.guess_residual : -1;
+  ev.visited_pairs = n_pairs;
+  ev.V = Eigen::MatrixXd::Zero(g.num_nodes(), S);
+  if (values.size() > 0)
+    for (int n = 0; n < g.num_nodes(); ++n) ev.V.row(n) = g.values[n].transpose();
+  for (int64_t i = 0; i < n_pairs; ++i) ev.V(v.pairs[i].first, v.pairs[i].second) = sol.x[i];
+  ev.value_at_start = ev.V.row(g.start).dot(m.start);
   return ev;
 }
 
@@ -184,6 +366,16 @@ diag::Expected<Evaluation> Evaluate(const ir::Model& m, const PolicyGraph& g, co
     for (int z = 0; z < Z; ++z)
       succ[(static_cast<size_t>(n) * A + g.action[n]) * Z + z] = {{g.Next(n, z), 1.0}};
   }
+  const int64_t dim = static_cast<int64_t>(N) * m.num_states();
+  if (MatrixFree(m, dim, opts)) {
+    // Large: only the pairs visited from b0 when they are fewer (a nearly observable model's).
+    if (opts.visits && !opts.visits->index.empty() &&
+        static_cast<int64_t>(opts.visits->pairs.size()) <= dim / 2)
+      return SolveVisited(m, g, *opts.visits, opts);
+    Visits v = opts.visits ? Visits{} : VisitedPairs(m, g, dim / 2);
+    if (!v.index.empty()) return SolveVisited(m, g, v, opts);
+    return SolveMatrixFree(m, N, g.start, actions, succ, opts, ValuesOf(g, m.num_states()));
+  }
   auto sys = BuildSystem(m, N, actions, succ);
   return Solve(m, sys, g.num_nodes(), g.start, opts);
 }
@@ -205,6 +397,8 @@ diag::Expected<Evaluation> Evaluate(const ir::Model& m, const StochasticControll
           if (c.Eta(n, a, z, n2) > 0)
             succ[(static_cast<size_t>(n) * A + a) * Z + z].emplace_back(n2, c.Eta(n, a, z, n2));
     }
+  if (MatrixFree(m, static_cast<int64_t>(N) * m.num_states(), opts))
+    return SolveMatrixFree(m, N, c.start, actions, succ, opts);
   auto sys = BuildSystem(m, N, actions, succ);
   return Solve(m, sys, N, c.start, opts);
 }

@@ -2,9 +2,11 @@
 // Exact evaluation of a policy graph (finite-state controller): solves
 //   (I - gamma T_pi) V = R_pi   over (node, state) pairs
 // with a sparse LU (SuiteSparse UMFPACK) up to a size; larger systems, and under a deadline
-// (EvaluateOptions::stop) those too large for the LU's cost to be bounded, iteratively: BiCGSTAB
-// in chunks, each certified by its residual (||V* - V|| <= ||r|| / (1 - gamma)), falling back to
-// value iteration when it stalls. Value iteration alone when asked (EvaluateOptions::iterative).
+// (EvaluateOptions::stop) those too large for the LU's cost to be bounded, iteratively without
+// forming the matrix (solve/discounted_solve.hpp: BiCGSTAB in chunks, each certified by its
+// residual, ||V* - V|| <= ||r|| / (1 - gamma), value iteration when it stalls), the product
+// applied node by node: one pass over O_a and one over T_a per node, O(N (nnz T + nnz O)).
+// Value iteration alone when asked (EvaluateOptions::iterative).
 //   V(n, s) = R(s, a_n) + gamma * sum_s' T[a_n](s, s') * sum_z O[a_n](s', z) * V(next(n, z), s')
 
 #include <Eigen/Core>
@@ -14,6 +16,7 @@
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
 #include "policy/policy_graph.hpp"
+#include "policy/visits.hpp"
 #include "solve/stop.hpp"
 
 namespace ipomdpc::policy {
@@ -27,6 +30,13 @@ struct Evaluation {
   /// gamma / (1 - gamma) * ||V_k - V_{k-1}||_inf on the max-norm error of every V(n, s), so
   /// value_at_start +- error_bound brackets the graph's exact value.
   double error_bound = 0;
+  /// 0: every (node, state) pair was evaluated. Otherwise a large graph was evaluated at the
+  /// pairs it visits from b0 only (policy/visits.hpp), this many: its value at b0 and at those
+  /// pairs is exact, the other entries of V are the graph's own values (0 without them).
+  int64_t visited_pairs = 0;
+  /// Iterative evaluations started from the graph's own values: the residual of those values
+  /// (how far they are from being the graph's fixed point; -1 when not known).
+  double guess_residual = -1;
 };
 
 struct EvaluateOptions {
@@ -41,6 +51,10 @@ struct EvaluateOptions {
   /// polls it; past it, Evaluate fails with an error saying so, or with bound_when_cut returns
   /// its iterate and bound. Small systems always use the LU (milliseconds).
   const solve::StopControl* stop = nullptr;
+  /// Workers for the iterative solve of large systems (the result does not depend on it).
+  int threads = 1;
+  /// The graph's visits from b0 when the caller has them (VisitedPairs of exactly this graph).
+  const Visits* visits = nullptr;
   /// Iterative only: at most this many value-iteration sweeps.
   int64_t max_iterations = 10000000;
   /// When the iteration is cut (stop, or max_iterations) after at least one sweep, return its

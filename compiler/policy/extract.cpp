@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 
-#include "policy/belief_update.hpp"
+#include "ir/belief.hpp"
 #include "policy/evaluate.hpp"
 #include "policy/minimize.hpp"
+#include "policy/visits.hpp"
 
 namespace ipomdpc::policy {
 
@@ -28,10 +30,147 @@ double BackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vecto
   return worst;
 }
 
+// The same over the pairs the graph visits from b0 only.
+double VisitedBackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
+                             const Visits& visits) {
+  double worst = 0;
+  for (const auto& [i, s] : visits.pairs) {
+    const int a = g.action[i];
+    double v = m.R(s, a);
+    for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
+      for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
+        v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
+    worst = std::max(worst, std::abs(v - alpha[i][s]));
+  }
+  return worst;
+}
+
 std::string Fmt(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.9g", std::isnan(v) ? std::fabs(v) : v);  // "nan", never "-nan"
   return buf;
+}
+
+// The graph of the solver's own successor choices: node i = vector i. Successors the solver left
+// open (-1) go to the start vector; `missing` counts those an observation can reach.
+PolicyGraph FromSuccessors(const ir::Model& m, const solve::ValueFunction& vf, int start_vec, int* missing) {
+  const auto& vs = vf.vectors;
+  const int K = static_cast<int>(vs.size()), S = m.num_states(), Z = m.num_observations();
+  PolicyGraph g;
+  g.num_observations = Z;
+  g.action.resize(K);
+  g.next.resize(static_cast<size_t>(K) * Z);
+  for (int i = 0; i < K; ++i) {
+    g.action[i] = vs[i].action;
+    g.values.push_back(vs[i].values);
+    for (int z = 0; z < Z; ++z) {
+      int j = vs[i].successor[z];
+      if (j < 0) {
+        // Impossible observations only matter if some state can produce them after this action.
+        bool possible = false;
+        for (int s = 0; s < S && !possible; ++s)
+          for (ir::SparseMatrix::InnerIterator o(m.O[vs[i].action], s); o; ++o)
+            if (o.col() == z && o.value() > 0) possible = true;
+        if (possible) ++*missing;
+        j = start_vec;
+      }
+      g.next[static_cast<size_t>(i) * Z + z] = j;
+    }
+  }
+  g.start = start_vec;
+  return RemoveUnreachable(g);
+}
+
+// The belief method: a node per vector reached; successors are the vectors best at the updated
+// beliefs, from the belief at which the node was first reached (breadth-first from b0).
+PolicyGraph ByBeliefs(const ir::Model& m, const solve::ValueFunction& vf, int start_vec) {
+  const auto& vs = vf.vectors;
+  const int K = static_cast<int>(vs.size()), Z = m.num_observations();
+  PolicyGraph g;
+  g.num_observations = Z;
+  std::vector<int> node_of(K, -1);
+  std::deque<std::pair<int, ir::SparseBelief>> queue;  // (node, belief)
+  auto add = [&](int vec, ir::SparseBelief b) {
+    node_of[vec] = g.num_nodes();
+    g.action.push_back(vs[vec].action);
+    g.next.resize(g.next.size() + Z, 0);  // impossible observations: the start node
+    g.values.push_back(vs[vec].values);
+    queue.emplace_back(node_of[vec], std::move(b));
+  };
+  add(start_vec, ir::SparseBelief::FromDense(m.start));
+  g.start = 0;
+  ir::BeliefUpdater updater(m);
+  std::vector<ir::Successor> succ;
+  while (!queue.empty()) {
+    auto [node, b] = std::move(queue.front());
+    queue.pop_front();
+    const int a = g.action[node];
+    updater.Successors(b, a, &succ);
+    for (auto& s : succ) {
+      const int j = vf.BestAt(s.b);
+      if (node_of[j] < 0) add(j, std::move(s.b));
+      g.next[static_cast<size_t>(node) * Z + s.z] = node_of[j];
+    }
+  }
+  return RemoveUnreachable(g);
+}
+
+// Closedness, exact evaluation and the report of one extracted graph (its values = the vectors).
+// `visits` (when not empty) are g's visits from b0: closedness is then judged at those pairs.
+void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missing, const EvaluateOptions& eval,
+            ExtractReport& rep) {
+  const int64_t dim = static_cast<int64_t>(g.num_nodes()) * m.num_states();
+  bool residual_from_evaluation = false;
+  rep.backup_residual = 0;
+  if (visits.index.empty()) {
+    for (int i = 0; i < g.num_nodes(); ++i)
+      rep.backup_residual = std::max(rep.backup_residual, BackupResidual(m, g, g.values, i));
+  } else if (dim <= kDirectMaxDimUnbudgeted) {
+    rep.backup_residual = VisitedBackupResidual(m, g, g.values, visits);
+  } else {
+    residual_from_evaluation = true;  // the evaluation starts from g.values and measures it
+  }
+  double scale = 1;
+  for (const auto& v : g.values) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  const double tol = 1e-6 * scale;
+  // Successors the solver left open (-1) point to the start node; that is harmless exactly when
+  // the vectors remain a fixed point of the graph, so only the backup residual decides closedness.
+  rep.closed = rep.backup_residual <= tol;
+  EvaluateOptions eo = eval;
+  eo.bound_when_cut = true;
+  if (!visits.index.empty()) eo.visits = &visits;
+  auto ev = Evaluate(m, g, eo);
+  if (residual_from_evaluation) {
+    rep.backup_residual = ev && ev->guess_residual >= 0 ? ev->guess_residual : 0;
+    rep.closed = rep.backup_residual <= tol;
+  }
+  if (ev && ev->error_bound > 0) {  // cut: bounds only; the values stay the solver's
+    rep.value_bounds = {ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound};
+    ev = diag::Error(std::string("policy evaluation stopped by ") +
+                     (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                     " (value within [" + Fmt(rep.value_bounds->first) + ", " +
+                     Fmt(rep.value_bounds->second) + "])");
+  }
+  if (ev) {
+    rep.evaluated = true;
+    rep.certified_value = ev->value_at_start;
+    rep.lost_value = rep.certified_value < rep.solver_value - tol;
+    for (int i = 0; i < g.num_nodes(); ++i) g.values[i] = ev->V.row(i).transpose();
+  }
+  std::string msg;
+  if (missing > 0 && !rep.closed)
+    msg += std::to_string(missing) +
+           " successor(s) missing for possible observations (sent to the start node); ";
+  if (rep.backup_residual > tol)
+    msg += "not closed: the vectors are not a fixed point of the graph (max backup residual " +
+           Fmt(rep.backup_residual) + "); ";
+  if (rep.lost_value)
+    msg += "the graph's exact value at the start belief is " + Fmt(rep.certified_value) + ", " +
+           Fmt(rep.solver_value - rep.certified_value) + " below the value function's " +
+           Fmt(rep.solver_value) + "; ";
+  if (!ev) msg += "exact evaluation failed: " + ev.error().message + "; ";
+  if (!msg.empty()) msg.resize(msg.size() - 2);
+  rep.message = msg;
 }
 
 }  // namespace
@@ -60,106 +199,40 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFuncti
         if (j >= K) use_successors = false;
     }
 
-  PolicyGraph g;
-  g.num_observations = Z;
-  std::vector<Eigen::VectorXd> alpha;  // per node
-  int missing = 0;                     // successors the solver left open for a possible observation
-  if (use_successors) {
+  if (use_successors && !vf.rooted) {  // the exact solvers' graphs
+    int missing = 0;
+    PolicyGraph g = FromSuccessors(m, vf, start_vec, &missing);
     rep.from_successors = true;
-    g.action.resize(K);
-    g.next.resize(static_cast<size_t>(K) * Z);
-    for (int i = 0; i < K; ++i) {
-      g.action[i] = vs[i].action;
-      alpha.push_back(vs[i].values);
-      for (int z = 0; z < Z; ++z) {
-        int j = vs[i].successor[z];
-        if (j < 0) {
-          // Impossible observations only matter if some state can produce them after this action.
-          bool possible = false;
-          for (int s = 0; s < S && !possible; ++s)
-            for (ir::SparseMatrix::InnerIterator o(m.O[vs[i].action], s); o; ++o)
-              if (o.col() == z && o.value() > 0) possible = true;
-          if (possible) ++missing;
-          j = start_vec;
-        }
-        g.next[static_cast<size_t>(i) * Z + z] = j;
-      }
-    }
-    g.start = start_vec;
-  } else {
-    // Belief method: a node per vector reached; successors are the vectors best at the updated
-    // beliefs, from the belief at which the node was first reached (breadth-first from b0).
-    std::vector<int> node_of(K, -1);
-    std::deque<std::pair<int, Eigen::VectorXd>> queue;  // (node, belief)
-    auto add = [&](int vec, const Eigen::VectorXd& b) {
-      node_of[vec] = g.num_nodes();
-      g.action.push_back(vs[vec].action);
-      g.next.resize(g.next.size() + Z, -1);
-      alpha.push_back(vs[vec].values);
-      queue.emplace_back(node_of[vec], b);
-    };
-    add(start_vec, m.start);
-    g.start = 0;
-    while (!queue.empty()) {
-      auto [node, b] = std::move(queue.front());
-      queue.pop_front();
-      const int a = g.action[node];
-      Eigen::VectorXd pred = Predict(m, b, a);
-      for (int z = 0; z < Z; ++z) {
-        Eigen::VectorXd nb;
-        double p = Update(m, pred, a, z, &nb);
-        int target = 0;
-        if (p > 0) {
-          int j = vf.BestAt(nb);
-          if (node_of[j] < 0) {
-            add(j, nb);
-          }
-          target = node_of[j];
-        }
-        g.next[static_cast<size_t>(node) * Z + z] = target;
-      }
-    }
+    Finish(m, g, Visits{}, missing, eval, rep);
+    return g;
   }
-  g.values = alpha;
-  g = RemoveUnreachable(g);
-  for (int i = 0; i < g.num_nodes(); ++i)
-    rep.backup_residual = std::max(rep.backup_residual, BackupResidual(m, g, g.values, i));
-
-  const double scale = std::max(1.0, vs[start_vec].values.cwiseAbs().maxCoeff());
-  const double tol = 1e-6 * scale;
-  // Successors the solver left open (-1) point to the start node; that is harmless exactly when
-  // the vectors remain a fixed point of the graph, so only the backup residual decides closedness.
-  rep.closed = rep.backup_residual <= tol;
-  EvaluateOptions eo = eval;
-  eo.bound_when_cut = true;
-  auto ev = Evaluate(m, g, eo);
-  if (ev && ev->error_bound > 0) {  // cut: bounds only; the values stay the solver's
-    rep.value_bounds = {ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound};
-    ev = diag::Error(std::string("policy evaluation stopped by ") +
-                     (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
-                     " (value within [" + Fmt(rep.value_bounds->first) + ", " +
-                     Fmt(rep.value_bounds->second) + "])");
+  // The vectors best at the beliefs the graph reaches: often worth more than the vectors say
+  // (each node looks one step ahead at the final set), but not always.
+  PolicyGraph g = ByBeliefs(m, vf, start_vec);
+  Finish(m, g, Visits{}, 0, eval, rep);
+  if (!use_successors || (rep.evaluated && !rep.lost_value) || solve::StopControl::Interrupted()) return g;
+  // A point-based solver's plans (rooted): each vector is the backup of the vectors its plan
+  // names, so followed from b0 they are worth exactly the value function there. Edges never
+  // taken from b0 go to the start node and the nodes only they reached are dropped.
+  ExtractReport by_beliefs = rep;
+  ExtractReport plans = rep;
+  plans.from_successors = true;
+  int missing = 0;
+  PolicyGraph p = FromSuccessors(m, vf, start_vec, &missing);
+  Visits visits;
+  const int before = p.num_nodes();
+  p = PruneUnvisited(m, p, VisitedPairs(m, p, kMaxVisitedPairs), &visits);
+  plans.unvisited_nodes = before - p.num_nodes();
+  Finish(m, p, visits, missing, eval, plans);
+  // The plans' graph is larger (every vector it names): kept when it is worth clearly more, by
+  // over a thousandth of the value (4x3.95 with sarsop: 1.88988 with 3,086 nodes against
+  // 1.88960 with 53; search_and_safety after 10 s: 34.89 against 31.9).
+  const double margin = 1e-3 * std::max(1.0, std::abs(plans.certified_value));
+  if (plans.evaluated && (!by_beliefs.evaluated || plans.certified_value > by_beliefs.certified_value + margin)) {
+    rep = plans;
+    rep.belief_graph_value = by_beliefs.evaluated ? std::optional<double>(by_beliefs.certified_value) : std::nullopt;
+    return p;
   }
-  if (ev) {
-    rep.evaluated = true;
-    rep.certified_value = ev->value_at_start;
-    rep.lost_value = rep.certified_value < rep.solver_value - tol;
-    for (int i = 0; i < g.num_nodes(); ++i) g.values[i] = ev->V.row(i).transpose();
-  }
-  std::string msg;
-  if (missing > 0 && !rep.closed)
-    msg += std::to_string(missing) +
-           " successor(s) missing for possible observations (sent to the start node); ";
-  if (rep.backup_residual > tol)
-    msg += "not closed: the vectors are not a fixed point of the graph (max backup residual " +
-           Fmt(rep.backup_residual) + "); ";
-  if (rep.lost_value)
-    msg += "the graph's exact value at the start belief is " + Fmt(rep.certified_value) + ", " +
-           Fmt(rep.solver_value - rep.certified_value) + " below the value function's " +
-           Fmt(rep.solver_value) + "; ";
-  if (!ev) msg += "exact evaluation failed: " + ev.error().message + "; ";
-  if (!msg.empty()) msg.resize(msg.size() - 2);
-  rep.message = msg;
   return g;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Policy-graph extraction from a solver's value function.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -13,6 +14,9 @@
 
 namespace ipomdpc::policy {
 
+/// Extraction prunes unvisited nodes when at most this many (node, state) pairs are visited.
+inline constexpr int64_t kMaxVisitedPairs = int64_t{1} << 24;
+
 struct ExtractReport {
   bool closed = true;            ///< every node's vector equals its one-step backup through its
                                  ///< successors (within 1e-6 of the largest |value|): the graph is worth
@@ -20,6 +24,10 @@ struct ExtractReport {
   bool lost_value = false;       ///< the extracted graph's start value is below the value function's
   std::string message;           ///< human-readable account when not closed or lossy
   bool from_successors = false;  ///< used the solver's successor indices (closed value function)
+  int unvisited_nodes = 0;       ///< nodes dropped as never visited from b0 (PruneUnvisited)
+  /// When the solver's plans were kept: the exact value of the belief-method graph, which they
+  /// beat (a point-based solver's graph is whichever of the two is worth more at b0).
+  std::optional<double> belief_graph_value;
   double backup_residual = 0;    ///< max over nodes of |alpha - backup(alpha)| (max norm)
   double solver_value = 0;       ///< value function at the start belief
   double certified_value = 0;    ///< exact value of the extracted graph at the start belief
@@ -36,6 +44,10 @@ struct ExtractReport {
 /// breadth-first order. The graph's `values` are its exact values (Evaluate) when evaluation
 /// succeeds, else the alpha vectors. An observation that cannot occur leads to the start node.
 /// `eval` is handed to that evaluation: a finite horizon (needed at discount 1) and the time budget.
+/// A point-based solver's value function (closed and rooted: each vector with its plan) gives
+/// both graphs when the belief-method one is worth less than the vectors at b0: the plans, with
+/// the edges never taken from b0 sent to the start node and the nodes never visited dropped
+/// (PruneUnvisited), are worth exactly the vectors there; the better of the two is returned.
 diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFunction& vf,
                                     ExtractReport* report = nullptr, const EvaluateOptions& eval = {});
 

@@ -1,14 +1,33 @@
 #include "solve/discounted_solve.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
+#include <cmath>
+
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve {
 
 namespace {
-// Largest row sum of P (1 for a stochastic matrix, up to the validation tolerance).
-double MaxRowMass(const RowSparse& P) {
+
+// Sequential, in index order: the same bytes on every run and for every thread count.
+double Dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double s = 0;
+  const double* pa = a.data();
+  const double* pb = b.data();
+  for (Eigen::Index i = 0, n = a.size(); i < n; ++i) s += pa[i] * pb[i];
+  return s;
+}
+
+double MaxAbs(const Eigen::VectorXd& a) {
   double m = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i]));
+  return m;
+}
+
+}  // namespace
+
+double RowMass(const RowSparse& P) {
+  double m = 1;
   for (int i = 0; i < P.outerSize(); ++i) {
     double s = 0;
     for (RowSparse::InnerIterator it(P, i); it; ++it) s += it.value();
@@ -17,75 +36,100 @@ double MaxRowMass(const RowSparse& P) {
   return m;
 }
 
-double Contraction(const RowSparse& P, double gamma) {
-  return 1.0 - gamma * std::max(1.0, MaxRowMass(P));
-}
-}  // namespace
-
-double ResidualBound(const RowSparse& P, const Eigen::VectorXd& r, double gamma, const Eigen::VectorXd& x) {
-  return (r + gamma * (P * x) - x).lpNorm<Eigen::Infinity>() / Contraction(P, gamma);
-}
-
-DiscountedSolution SolveDiscounted(const RowSparse& P, const Eigen::VectorXd& r, double gamma,
+DiscountedSolution SolveDiscounted(const ApplyFn& P, double mass, const Eigen::VectorXd& r, double gamma,
                                    const Eigen::VectorXd& guess, const DiscountedSolveOptions& opts) {
-  const double contraction = Contraction(P, gamma);
-  auto bound_of = [&](const Eigen::VectorXd& x) {
-    return (r + gamma * (P * x) - x).lpNorm<Eigen::Infinity>() / contraction;
+  const double contraction = 1.0 - gamma * std::max(1.0, mass);
+  const Eigen::Index n = r.size();
+  Eigen::VectorXd px(n);
+  // A x = x - gamma P x; the residual of x is r - A x.
+  auto apply_a = [&](const Eigen::VectorXd& x, Eigen::VectorXd* out) {
+    P(x, &px);
+    *out = x - gamma * px;
+  };
+  auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd* res) {
+    apply_a(x, res);
+    *res = r - *res;
   };
   DiscountedSolution out;
-  out.x = guess.size() == r.size() ? guess : r;
-  out.bound = bound_of(out.x);
+  out.x = guess.size() == n ? guess : r;
+  Eigen::VectorXd res(n);
+  residual(out.x, &res);
+  out.residual = out.guess_residual = MaxAbs(res);
+  out.bound = out.residual / contraction;
   // What rounding leaves of the residual (a few ulps of the largest values, amplified by
   // 1 / (1 - gamma) twice): a tolerance below it is met at the floor.
   const double floor = 64 * Eigen::NumTraits<double>::epsilon() *
-                       std::max(r.lpNorm<Eigen::Infinity>(), out.x.lpNorm<Eigen::Infinity>() * contraction) /
-                       (contraction * contraction);
+                       std::max(MaxAbs(r), MaxAbs(out.x) * contraction) / (contraction * contraction);
   const double tolerance = std::max(opts.tolerance, floor);
   if (out.bound <= tolerance) {
     out.converged = true;
     return out;
   }
-  const int64_t dim = r.size();
-  RowSparse A(dim, dim);
-  {
-    RowSparse I(dim, dim);
-    I.setIdentity();
-    A = I - gamma * P;
-  }
-  A.makeCompressed();
-  Eigen::BiCGSTAB<RowSparse> krylov;
-  krylov.compute(A);
-  krylov.setTolerance(Eigen::NumTraits<double>::epsilon());
-  krylov.setMaxIterations(opts.chunk);
   bool use_krylov = true;
   int stalls = 0;
+  Eigen::VectorXd y(n), rk(n), r0(n), p(n), v(n), s(n), t(n);
   for (int64_t chunk = 0;; ++chunk) {
     if (chunk > 0 && ((opts.stop && opts.stop->ShouldStop()) || out.iterations >= opts.max_iterations)) {
       out.stopped = true;
       return out;
     }
-    Eigen::VectorXd y;
+    y = out.x;
+    bool broke = false;
     if (use_krylov) {
-      y = krylov.solveWithGuess(r, out.x);
-      out.iterations += std::max<int64_t>(1, krylov.iterations());
-      if (krylov.info() == Eigen::NumericalIssue || !y.allFinite()) {
+      // BiCGSTAB (van der Vorst 1992) from y, restarted at every chunk.
+      residual(y, &rk);
+      r0 = rk;
+      double rho = 1, alpha = 1, omega = 1;
+      v.setZero();
+      p.setZero();
+      for (int k = 0; k < opts.chunk; ++k) {
+        const double rho1 = Dot(r0, rk);
+        if (rho1 == 0 || !std::isfinite(rho1)) {
+          broke = k == 0;
+          break;
+        }
+        const double beta = (rho1 / rho) * (alpha / omega);
+        rho = rho1;
+        p = rk + beta * (p - omega * v);
+        apply_a(p, &v);
+        const double r0v = Dot(r0, v);
+        if (r0v == 0 || !std::isfinite(r0v)) {
+          broke = k == 0;
+          break;
+        }
+        alpha = rho / r0v;
+        s = rk - alpha * v;
+        apply_a(s, &t);
+        const double tt = Dot(t, t);
+        omega = tt > 0 ? Dot(t, s) / tt : 0;
+        y += alpha * p + omega * s;
+        rk = s - omega * t;
+        ++out.iterations;
+        if (omega == 0 || !std::isfinite(omega)) break;
+      }
+      if (broke || !y.allFinite()) {
         use_krylov = false;
         continue;
       }
     } else {
-      y = out.x;
       const int64_t sweeps =
           std::min<int64_t>(opts.chunk, std::max<int64_t>(1, opts.max_iterations - out.iterations));
-      for (int64_t k = 0; k < sweeps; ++k) y = r + gamma * (P * y);
+      for (int64_t k = 0; k < sweeps; ++k) {
+        P(y, &px);
+        y = r + gamma * px;
+      }
       out.iterations += sweeps;
     }
-    const double bound = bound_of(y);
+    residual(y, &res);
+    const double res_y = MaxAbs(res);
+    const double bound = res_y / contraction;
     // A Krylov chunk that does not halve the residual has stalled; value iteration (rate
     // gamma per sweep) only when the residual does not go down at all.
     if (bound >= out.bound || (use_krylov && bound > 0.5 * out.bound)) ++stalls;
     if (bound < out.bound) {
       out.x.swap(y);
       out.bound = bound;
+      out.residual = res_y;
     }
     if (out.bound <= tolerance) {
       out.converged = true;
@@ -100,6 +144,34 @@ DiscountedSolution SolveDiscounted(const RowSparse& P, const Eigen::VectorXd& r,
       return out;
     }
   }
+}
+
+DiscountedSolution SolveDiscounted(const RowSparse& P, const Eigen::VectorXd& r, double gamma,
+                                   const Eigen::VectorXd& guess, const DiscountedSolveOptions& opts) {
+  const auto* outer = P.outerIndexPtr();
+  const auto* inner = P.innerIndexPtr();
+  const auto* vals = P.valuePtr();
+  const int rows = static_cast<int>(P.rows());
+  auto rows_of = [&](const double* x, double* y, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      double acc = 0;
+      for (int j = outer[i]; j < outer[i + 1]; ++j) acc += vals[j] * x[inner[j]];
+      y[i] = acc;
+    }
+  };
+  ApplyFn apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+    y->resize(rows);
+    if (!opts.pool || opts.pool->size() < 2 || P.nonZeros() < (int64_t{1} << 17)) {
+      rows_of(x.data(), y->data(), 0, rows);
+      return;
+    }
+    const int tasks = 4 * opts.pool->size();
+    opts.pool->Run(tasks, [&](int task, int) {
+      rows_of(x.data(), y->data(), static_cast<int>(static_cast<int64_t>(rows) * task / tasks),
+              static_cast<int>(static_cast<int64_t>(rows) * (task + 1) / tasks));
+    });
+  };
+  return SolveDiscounted(apply, RowMass(P), r, gamma, guess, opts);
 }
 
 }  // namespace ipomdpc::solve

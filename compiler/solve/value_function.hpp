@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "ir/belief.hpp"
+
 namespace ipomdpc::solve {
 
 struct AlphaVector {
@@ -27,6 +29,12 @@ struct ValueFunction {
   /// policy graph (a converged exact solution, as pomdp-solve's .pg). When false, successors refer
   /// to the previous epoch and policy extraction must close the graph.
   bool closed = false;
+  /// The successors of a closed set are meaningful only where the plans are followed from the
+  /// start belief (a point-based backup names the vectors for the observations possible at its
+  /// belief and one fallback for all others): extraction then drops the edges never taken from
+  /// b0 and the nodes never visited. False for the exact solvers, whose graphs are optimal from
+  /// every belief their nodes cover.
+  bool rooted = false;
   /// Successors of the previous epoch (when not closed); lets a finite-horizon policy be
   /// unrolled. Empty when unknown.
   std::vector<AlphaVector> previous;
@@ -35,6 +43,8 @@ struct ValueFunction {
   double ValueAt(const Eigen::VectorXd& b) const;
   /// Index of the best vector at b (ties: lowest index), or -1 when empty.
   int BestAt(const Eigen::VectorXd& b) const;
+  /// The same at a sparse belief (each product summed over supp(b) in index order).
+  int BestAt(const ir::SparseBelief& b) const;
 };
 
 /// Statistics and bounds a solver reports alongside its value function.

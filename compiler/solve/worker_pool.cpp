@@ -1,6 +1,12 @@
 #include "solve/worker_pool.hpp"
 
+#include <algorithm>
+
 namespace ipomdpc::solve {
+
+int ResolveThreads(int requested) {
+  return requested > 0 ? requested : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 WorkerPool::WorkerPool(int threads) {
   for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { Work(w); });

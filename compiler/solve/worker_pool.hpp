@@ -11,6 +11,9 @@
 
 namespace ipomdpc::solve {
 
+/// --threads: a positive count as given, 0 for every core.
+int ResolveThreads(int requested);
+
 class WorkerPool {
  public:
   /// `threads` workers in all, counting the calling thread (so threads - 1 are started).

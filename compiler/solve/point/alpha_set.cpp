@@ -27,13 +27,15 @@ bool AlphaSet::Add(Alpha a) {
   for (const auto& old : alphas_)
     if (Dominates(old.v, a.v)) return false;
   const size_t before = alphas_.size();
-  alphas_.erase(std::remove_if(alphas_.begin(), alphas_.end(),
-                               [&](const Alpha& old) { return Dominates(a.v, old.v); }),
-                alphas_.end());
+  auto dominated = std::stable_partition(alphas_.begin(), alphas_.end(),
+                                         [&](const Alpha& old) { return !Dominates(a.v, old.v); });
+  for (auto it = dominated; it != alphas_.end(); ++it) Archive(std::move(*it));
+  alphas_.erase(dominated, alphas_.end());
   bool removed = alphas_.size() != before;
   a.id = next_id_++;
   if (num_states_ == 0) num_states_ = static_cast<int>(a.v.size());
   alphas_.push_back(std::move(a));
+  if (archive_.size() > 2 * archive_collected_ + 64) CollectArchive();
   if (removed || alphas_.size() > capacity_) {
     RebuildRows();
   } else {
@@ -158,7 +160,12 @@ BackupResult AlphaSet::Backup(const PointModel& pm, const SparseBelief& b,
   }
   std::vector<ObservationChoice> chosen;
   chosen.reserve(best_choice.size());
-  for (const auto& [z, pos] : best_choice) chosen.push_back({z, &alphas_[pos].v});
+  out.alpha.next.reserve(best_choice.size());
+  for (const auto& [z, pos] : best_choice) {
+    chosen.push_back({z, &alphas_[pos].v});
+    out.alpha.next.emplace_back(z, alphas_[pos].id);
+  }
+  out.alpha.fallback = alphas_[fallback].id;
   out.alpha.v = pm.BackupVector(best_a, alphas_[fallback].v, chosen);
   out.alpha.action = best_a;
   out.alpha.witness = b;
@@ -172,22 +179,117 @@ void AlphaSet::Retain(const std::vector<char>& keep) {
     if (keep[i]) {
       if (w != i) alphas_[w] = std::move(alphas_[i]);
       ++w;
+    } else {
+      Archive(std::move(alphas_[i]));
     }
   alphas_.resize(w);
   RebuildRows();
+  CollectArchive();
 }
 
-std::vector<AlphaVector> AlphaSet::Export(int num_states) const {
-  std::vector<AlphaVector> out;
-  out.reserve(alphas_.size());
-  for (const auto& a : alphas_) {
+void AlphaSet::Archive(Alpha a) {
+  // Ids grow: a removed vector's id is above those archived before it only if it is newer, so
+  // insert in order.
+  auto it = std::lower_bound(archive_.begin(), archive_.end(), a.id,
+                             [](const Alpha& x, int64_t id) { return x.id < id; });
+  archive_.insert(it, std::move(a));
+}
+
+void AlphaSet::CollectArchive() {
+  auto find = [&](int64_t id) -> const Alpha* {
+    auto it = std::lower_bound(archive_.begin(), archive_.end(), id,
+                               [](const Alpha& x, int64_t v) { return x.id < v; });
+    return it != archive_.end() && it->id == id ? &*it : nullptr;
+  };
+  std::vector<char> reached(archive_.size(), 0);
+  std::vector<const Alpha*> stack;
+  auto visit = [&](const Alpha& a) {
+    auto follow = [&](int64_t id) {
+      if (id == kSelf) return;
+      if (const Alpha* x = find(id)) {
+        const size_t k = static_cast<size_t>(x - archive_.data());
+        if (!reached[k]) {
+          reached[k] = 1;
+          stack.push_back(x);
+        }
+      }
+    };
+    for (const auto& [z, id] : a.next) follow(id);
+    follow(a.fallback);
+  };
+  for (const auto& a : alphas_) visit(a);
+  while (!stack.empty()) {
+    const Alpha* x = stack.back();
+    stack.pop_back();
+    visit(*x);
+  }
+  size_t w = 0;
+  for (size_t k = 0; k < archive_.size(); ++k)
+    if (reached[k]) {
+      if (w != k) archive_[w] = std::move(archive_[k]);
+      ++w;
+    }
+  archive_.resize(w);
+  archive_collected_ = archive_.size();
+}
+
+ValueFunction AlphaSet::Export(int num_states, int num_observations) const {
+  // The stored vectors first (in order), then the archived ones their plans reach (by id).
+  std::vector<const Alpha*> nodes;
+  for (const auto& a : alphas_) nodes.push_back(&a);
+  std::vector<const Alpha*> archived;
+  {
+    std::vector<char> reached(archive_.size(), 0);
+    std::vector<const Alpha*> stack;
+    auto follow = [&](int64_t id) {
+      auto it = std::lower_bound(archive_.begin(), archive_.end(), id,
+                                 [](const Alpha& x, int64_t v) { return x.id < v; });
+      if (it == archive_.end() || it->id != id) return;
+      const size_t k = static_cast<size_t>(it - archive_.begin());
+      if (!reached[k]) {
+        reached[k] = 1;
+        stack.push_back(&*it);
+      }
+    };
+    auto visit = [&](const Alpha& a) {
+      for (const auto& [z, id] : a.next) follow(id);
+      if (a.fallback != kSelf) follow(a.fallback);
+    };
+    for (const auto& a : alphas_) visit(a);
+    while (!stack.empty()) {
+      const Alpha* x = stack.back();
+      stack.pop_back();
+      visit(*x);
+    }
+    for (size_t k = 0; k < archive_.size(); ++k)
+      if (reached[k]) archived.push_back(&archive_[k]);
+  }
+  nodes.insert(nodes.end(), archived.begin(), archived.end());
+  std::vector<std::pair<int64_t, int>> index;  // id -> export position, sorted by id
+  for (size_t i = 0; i < nodes.size(); ++i) index.emplace_back(nodes[i]->id, static_cast<int>(i));
+  std::sort(index.begin(), index.end());
+  auto position = [&](int64_t id, int self) {
+    if (id == kSelf) return self;
+    auto it = std::lower_bound(index.begin(), index.end(), std::make_pair(id, -1));
+    return it != index.end() && it->first == id ? it->second : -1;
+  };
+  ValueFunction vf;
+  vf.closed = true;
+  vf.rooted = true;
+  vf.vectors.reserve(nodes.size());
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const Alpha& a = *nodes[i];
     AlphaVector v;
     v.values = a.v;
     v.action = a.action;
     v.witness = a.witness.Dense(num_states);
-    out.push_back(std::move(v));
+    v.successor.assign(num_observations, position(a.fallback, static_cast<int>(i)));
+    for (const auto& [z, id] : a.next) v.successor[z] = position(id, static_cast<int>(i));
+    for (int j : v.successor)
+      if (j < 0) vf.closed = false;  // a plan names a vector no longer known: not a graph
+    vf.vectors.push_back(std::move(v));
   }
-  return out;
+  return vf;
 }
 
 }  // namespace ipomdpc::solve::point

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "solve/point/belief.hpp"
@@ -13,11 +14,18 @@
 
 namespace ipomdpc::solve::point {
 
+/// The successor id meaning "this vector itself" (the blind vectors' self-loops).
+inline constexpr int64_t kSelf = -2;
+
 struct Alpha {
   Eigen::VectorXd v;
   int action = 0;
   SparseBelief witness;
   int64_t id = 0;  ///< increasing in insertion order; never reused
+  /// The conditional plan v is the value of (a lower bound on): its action, then per observation
+  /// the vector its backup took (ids), `fallback` for every observation not listed.
+  std::vector<std::pair<int32_t, int64_t>> next;
+  int64_t fallback = kSelf;
 };
 
 /// What a caller remembers about the best vector at one belief (for incremental search).
@@ -68,8 +76,11 @@ class AlphaSet {
   /// Keeps only the vectors at positions with keep[pos] set (order preserved).
   void Retain(const std::vector<char>& keep);
 
-  /// Exports as solve::AlphaVector (action, witness; successors unknown).
-  std::vector<AlphaVector> Export(int num_states) const;
+  /// Exports as a closed value function: the vectors, then every removed vector that their
+  /// plans still reach, each with its successor per observation. Followed from any vector the
+  /// plans form a policy graph whose value is at least that vector (each vector is the backup
+  /// of the vectors its plan names, and the blind vectors are their self-loops' exact values).
+  ValueFunction Export(int num_states, int num_observations) const;
 
   /// Position of the vector with this id, or -1 when it was removed.
   int PositionOf(int64_t id) const;
@@ -79,7 +90,14 @@ class AlphaSet {
   void TailValues(const SparseBelief& b, size_t from) const;
   void RebuildRows();
 
+  /// Moves a removed vector to the archive (plans may still name it).
+  void Archive(Alpha a);
+  /// Drops archived vectors that no plan of a stored vector reaches any more.
+  void CollectArchive();
+
   std::vector<Alpha> alphas_;  ///< sorted by id
+  std::vector<Alpha> archive_;  ///< removed vectors, sorted by id
+  size_t archive_collected_ = 0;  ///< archive size after the last collection
   int64_t next_id_ = 0;
   /// The vectors again, transposed: row s holds alpha_j(s) for j = 0..size()-1 contiguously, so
   /// evaluating many vectors at a sparse belief is a few contiguous SIMD axpys instead of one

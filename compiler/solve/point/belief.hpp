@@ -1,10 +1,8 @@
 #pragma once
-// Shared kernels of the point-based solvers: sparse beliefs, the belief update tau(b, a, z) for
-// every observation at once, and the point backup of one alpha vector.
-//
-// Beliefs are sparse (sorted state indices + probabilities): on large models (RockSample[7,8],
-// 12,545 states) a reachable belief has a few hundred nonzeros. Alpha vectors stay dense: they
-// are the result of T_a times a dense vector and are dense in general.
+// Shared kernels of the point-based solvers: the belief update tau(b, a, z) for every observation
+// at once (ir/belief.hpp), the point backup of one alpha vector, and the parallel loops of the
+// bound sweeps. Alpha vectors are dense: they are the result of T_a times a dense vector and are
+// dense in general.
 //
 // Nothing here costs O(|Z|) per call: a belief's successors are found from the rows of T_a and
 // O_a that its support reaches (search_and_safety has 1,920 observations of which a successor
@@ -17,36 +15,17 @@
 #include <memory>
 #include <vector>
 
+#include "ir/belief.hpp"
 #include "ir/model.hpp"
 #include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::point {
 
-struct SparseBelief {
-  std::vector<int32_t> idx;  ///< sorted state indices
-  std::vector<double> val;   ///< probabilities, same length
+using ir::SparseBelief;
+using ir::Successor;
 
-  size_t nnz() const { return idx.size(); }
-  double Dot(const Eigen::VectorXd& v) const {
-    double s = 0;
-    for (size_t k = 0; k < idx.size(); ++k) s += val[k] * v[idx[k]];
-    return s;
-  }
-  Eigen::VectorXd Dense(int n) const;
-  static SparseBelief FromDense(const Eigen::VectorXd& b);
-  /// A hash of the exact contents (for merging identical beliefs).
-  uint64_t Hash() const;
-  bool operator==(const SparseBelief& o) const { return idx == o.idx && val == o.val; }
-  /// L1 distance.
-  double L1(const SparseBelief& o) const;
-};
-
-/// One successor of a belief under an action: observation, its probability, the next belief.
-struct Successor {
-  int z = 0;
-  double p = 0;
-  SparseBelief b;
-};
+/// Successors below this probability are dropped (rounding noise would grow the belief tree).
+inline constexpr double kMinObservationProbability = 1e-14;
 
 /// The vector a backup takes for observation z (the others take the fallback).
 struct ObservationChoice {
@@ -103,12 +82,7 @@ class PointModel {
   std::vector<Eigen::VectorXd> r_;
   double r_min_ = 0, r_max_ = 0;
   std::unique_ptr<WorkerPool> pool_;
-  mutable std::vector<double> scratch_;
-  mutable std::vector<char> mark_;
-  mutable std::vector<int32_t> touched_;
-  mutable std::vector<std::vector<std::pair<int32_t, double>>> bucket_;  ///< per z, touched only
-  mutable std::vector<char> zmark_;
-  mutable std::vector<int32_t> ztouched_;
+  ir::BeliefUpdater updater_;
   mutable std::vector<int32_t> slot_;  ///< per z: index into a backup's `chosen`, or -1
   mutable Eigen::VectorXd w_;
 };

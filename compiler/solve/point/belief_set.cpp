@@ -66,7 +66,7 @@ void BeliefSetState::ReportProgress(const std::string& solver, bool force) {
 
 SolveResult BeliefSetState::Finish(const std::string& solver, int iterations, bool converged) {
   SolveResult res;
-  res.value_function.vectors = lower_.Export(pm_.num_states());
+  res.value_function = lower_.Export(pm_.num_states(), pm_.num_observations());
   res.stats.solver = solver;
   res.stats.iterations = iterations;
   res.stats.converged = converged;

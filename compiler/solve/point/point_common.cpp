@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -28,7 +29,7 @@ double TrialEpsilon(double gap, double precision, int trial) {
 }
 
 int PointThreads(const SolverOptions& opts) {
-  return opts.threads > 0 ? opts.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return ResolveThreads(opts.threads);
 }
 
 std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m) {
