@@ -21,6 +21,7 @@ target_link_libraries(ipomdpc PRIVATE
   ipomdpc_parse_cassandra ipomdpc_emit_pomdp
   ipomdpc_emit ipomdpc_policy ipomdpc_solve)
 target_link_libraries(ipomdpc PRIVATE ipomdpc_sema)  # the .ipomdp front end
+target_link_libraries(ipomdpc PRIVATE ipomdpc_parse_pomdpx)  # the POMDPX front end
 target_link_libraries(ipomdpc PRIVATE ipomdpc_emit_alpha)  # solve: .alpha/.pg/JSON writers
 set_target_properties(ipomdpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_executable(ipomdpc::ipomdpc ALIAS ipomdpc)

@@ -6,6 +6,7 @@
 
 #include "driver/commands.hpp"
 #include "parse/cassandra/parser.hpp"
+#include "parse/pomdpx/reader.hpp"
 #include "sema/lower.hpp"
 
 namespace ipomdpc::driver {
@@ -48,6 +49,13 @@ diag::Expected<ir::Model> LoadByExtension(const std::string& path, const LoadOpt
     c.max_memory = opts.max_memory;
     return parse::ParseCassandraFile(path, c, sink);
   }
+  if (ext == "pomdpx") {
+    parse::PomdpxOptions x;
+    x.tolerance = opts.tolerance;
+    x.renormalize = opts.renormalize;
+    x.max_memory = opts.max_memory;
+    return parse::ParsePomdpxFile(path, x, sink);
+  }
   if (ext == "ipomdp") {  // the language: parse/ipomdp -> sema (checks, lowering)
     sema::LowerOptions l;
     for (const auto& [name, value] : opts.defines) l.defines.push_back({name, value});
@@ -67,7 +75,7 @@ diag::Expected<ir::Model> LoadByExtension(const std::string& path, const LoadOpt
     return model;
   }
   return diag::Error("cannot read '" + path + "': unknown model format '." + ext +
-                     "' (expected .pomdp/.POMDP or .ipomdp)");
+                     "' (expected .pomdp/.POMDP, .pomdpx or .ipomdp)");
 }
 }  // namespace
 

@@ -35,7 +35,7 @@ struct LoadOptions {
 };
 
 /// Reads, checks and validates a model. `.pomdp`/`.POMDP` (any case): Cassandra's format,
-/// streamed. `.ipomdp`: our language. Warnings go to `sink`; the first error comes back.
+/// streamed. `.pomdpx`: APPL's factored XML. `.ipomdp`: our language. Warnings go to `sink`; the first error comes back.
 diag::Expected<ir::Model> LoadModel(const std::string& path, const LoadOptions& opts, diag::Sink& sink);
 
 /// Adds --tolerance, --renormalize, -D name=value and -W flags to a subcommand.
