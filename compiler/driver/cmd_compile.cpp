@@ -2,12 +2,15 @@
 //                   [--runtime graph|belief] [--safe-action A] [--check GOLDEN] [--depfile FILE]`
 // load -> solve -> Extract -> Minimize -> Evaluate -> emit -> write (atomically, only if changed).
 // With --check GOLDEN the output is compared with GOLDEN instead (exact for tables, within a
-// tolerance for value constants); -o is then optional.
+// tolerance for value constants); -o is then optional. --policy FILE compiles a saved policy
+// (SARSOP .policy, pomdp-solve .alpha/.pg, ipomdpc JSON) without solving; --save-policy FILE
+// also writes the run's JSON graph, which --policy compiles again to the same bytes.
 
 #include <fmt/format.h>
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "diag/diagnostic.hpp"
@@ -17,6 +20,7 @@
 #include "emit/depfile.hpp"
 #include "emit/golden_check.hpp"
 #include "emit/trace_emitter.hpp"
+#include "policy/policy_file.hpp"
 #include "solve/progress.hpp"
 #include "solve/stop.hpp"
 
@@ -35,6 +39,7 @@ struct CompileCommand {
   bool progress = false, quiet = false;
   std::string trace;
   std::string depfile;
+  std::string policy, save_policy;  // --policy FILE, --save-policy FILE
   emit::TraceOptions trace_opts;
 };
 
@@ -64,6 +69,14 @@ int Run(CompileCommand& c) {
   PrintDiagnostics(sink);
   if (!model) return ReportError(model.error());
 
+  std::optional<policy::PolicyJson> from_file;
+  if (!c.policy.empty()) {
+    auto p = policy::ReadPolicyFile(c.policy, *model);
+    if (!p) return ReportError(p.error());
+    from_file = std::move(*p);
+    o.policy = &*from_file;
+  }
+  o.save_policy = !c.save_policy.empty();
   solve::StopControl::InstallSignalHandler();
   auto result = Compile(*model, o);
   if (!result) return ReportError(result.error());
@@ -80,9 +93,12 @@ int Run(CompileCommand& c) {
   }
   if (!c.output.empty())
     if (auto err = diag::WriteFileAtomically(c.output, result->text)) return ReportError(*err);
+  if (!c.save_policy.empty())
+    if (auto err = diag::WriteFileAtomically(c.save_policy, result->policy_json)) return ReportError(*err);
   if (!c.depfile.empty()) {
     // Every file this run read (the model; the golden under --check), for the build tool.
     std::vector<std::string> inputs{c.model_path};
+    if (!c.policy.empty()) inputs.push_back(c.policy);
     if (!c.check.empty()) inputs.push_back(c.check);
     const std::string& target = !c.output.empty() ? c.output : !c.trace.empty() ? c.trace : c.check;
     if (auto err = diag::WriteFileAtomically(c.depfile, emit::EmitDepfile(target, inputs))) return ReportError(*err);
@@ -146,6 +162,12 @@ void AddCompileCommand(CLI::App& app) {
   cmd->add_option("--trace-episodes", c->trace_opts.episodes, "Trace: episodes")->capture_default_str();
   cmd->add_option("--trace-steps", c->trace_opts.steps, "Trace: steps per episode")->capture_default_str();
   cmd->add_option("--trace-seed", c->trace_opts.seed, "Trace: random seed")->capture_default_str();
+  cmd->add_option("--policy", c->policy,
+                  "Compile this policy instead of solving: SARSOP .policy, pomdp-solve .alpha or .pg, or an ipomdpc "
+                  ".json graph or vector set")->type_name("FILE");
+  cmd->add_option("--save-policy", c->save_policy,
+                  "Also write this run's policy graph as JSON (compile --policy FILE gives the same output again)")
+      ->type_name("FILE");
   AddModelOptions(cmd, c->load);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }

@@ -1,19 +1,21 @@
-// `ipomdpc export MODEL --format pomdp -o FILE`: write a model in another format (atomically).
+// `ipomdpc export MODEL --format pomdp|pomdpx -o FILE`: write a model in another format (atomically).
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
 #include "emit/pomdp_writer.hpp"
+#include "emit/pomdpx_writer.hpp"
 
 namespace ipomdpc::driver {
 
 void AddExportCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("export", "Write a model in another format (canonical Cassandra .POMDP)");
+  auto* cmd = app.add_subcommand("export", "Write a model in another format (canonical Cassandra .POMDP, or POMDPX)");
   struct Args {
-    std::string model, format = "pomdp", output;
+    std::string model, format, output;
     LoadOptions load;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
-  cmd->add_option("--format", args->format, "Output format")->check(CLI::IsMember({"pomdp"}))->capture_default_str();
+  cmd->add_option("--format", args->format, "Output format (default: pomdpx for a .pomdpx output, else pomdp)")
+      ->check(CLI::IsMember({"pomdp", "pomdpx"}));
   cmd->add_option("-o,--output", args->output, "Output file ('-' for stdout)")->required();
   AddModelOptions(cmd, args->load);
   cmd->callback([args] {
@@ -21,7 +23,10 @@ void AddExportCommand(CLI::App& app) {
     auto model = LoadModel(args->model, args->load, sink);
     PrintDiagnostics(sink);
     if (!model) return SetExitCode(ReportError(model.error()));
-    const std::string text = emit::WritePomdp(*model);
+    const bool x = args->format == "pomdpx" ||
+                   (args->format.empty() && args->output.size() > 7 &&
+                    args->output.compare(args->output.size() - 7, 7, ".pomdpx") == 0);
+    const std::string text = x ? emit::WritePomdpx(*model).text : emit::WritePomdp(*model);
     if (args->output == "-") {
       std::fwrite(text.data(), 1, text.size(), stdout);
     } else if (auto err = diag::WriteFileAtomically(args->output, text)) {

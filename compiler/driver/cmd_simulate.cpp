@@ -1,6 +1,6 @@
 // `ipomdpc simulate MODEL --policy FILE [--runs N] [--steps T] [--seed S] [--threads K] [--json]`
 // Monte Carlo discounted return of a policy graph (.json graph, pomdp-solve .pg) or an
-// alpha-vector policy (.json vectors, pomdp-solve .alpha; belief tracking), with a 95% confidence
+// alpha-vector policy (.json vectors, pomdp-solve .alpha, SARSOP .policy; belief tracking), with a 95% confidence
 // interval. The same seed gives the same numbers for every --threads. For a graph, the exact
 // values (infinite horizon, and over exactly T steps) are printed beside it.
 
@@ -83,7 +83,7 @@ void AddSimulateCommand(CLI::App& app) {
       app.add_subcommand("simulate", "Monte Carlo return of a policy with a 95% confidence interval");
   cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("--policy", c->policy_path,
-                  "Policy: .json (graph or alpha vectors), .alpha, or .pg (with its .alpha)")
+                  "Policy: .json (graph or alpha vectors), .alpha, .pg (with its .alpha) or SARSOP .policy")
       ->required()
       ->type_name("FILE");
   cmd->add_option("--runs", c->sim.runs, "Number of runs")->capture_default_str()->check(CLI::PositiveNumber);

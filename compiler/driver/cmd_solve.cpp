@@ -3,7 +3,8 @@
 // Runs any registered solver on a model and reports its value function, then the policy stage
 // (policy/certify.hpp: extract, minimize, evaluate exactly): the minimized graph's node count and
 // its certified value; with --merge-tolerance also the exact value lost by merging. -o writes
-// PREFIX.alpha, PREFIX.pg (pomdp-solve's formats, the solver's own vectors) and PREFIX.json.
+// PREFIX.alpha, PREFIX.pg (pomdp-solve's formats, the solver's own vectors) and PREFIX.json;
+// --format sarsop-policy (or -o NAME.policy) writes APPL SARSOP's .policy instead.
 
 #include <fmt/format.h>
 
@@ -21,6 +22,7 @@
 #include "driver/load.hpp"
 #include "emit/alpha_writer.hpp"
 #include "policy/certify.hpp"
+#include "policy/sarsop_policy.hpp"
 #include "solve/progress.hpp"
 #include "solve/solver.hpp"
 #include "solve/stop.hpp"
@@ -42,6 +44,7 @@ struct SolveCommand {
   bool progress = false;
   bool quiet = false;
   std::string output_prefix;
+  std::string output_format = "pomdp-solve";
 };
 
 std::string Join(const std::vector<std::string>& v) {
@@ -96,7 +99,13 @@ int Run(SolveCommand& c) {
   }
   const double sense = m.values == ir::Values::kCost ? -1 : 1;
 
-  if (!c.output_prefix.empty()) {
+  const bool policy_file = c.output_prefix.size() > 7 &&
+                           c.output_prefix.compare(c.output_prefix.size() - 7, 7, ".policy") == 0;
+  if (!c.output_prefix.empty() && (c.output_format == "sarsop-policy" || policy_file)) {
+    const std::string path = policy_file ? c.output_prefix : c.output_prefix + ".policy";
+    if (auto err = diag::WriteFileAtomically(path, policy::WriteSarsopPolicy(r.value_function, m)))
+      return ReportError(*err);
+  } else if (!c.output_prefix.empty()) {
     const std::pair<std::string, std::string> files[] = {
         {c.output_prefix + ".alpha", emit::WriteAlpha(r.value_function, m)},
         {c.output_prefix + ".pg", emit::WritePolicyGraph(r.value_function)},
@@ -206,7 +215,12 @@ void AddSolveCommand(CLI::App& app) {
   cmd->add_flag("--json", c->json, "Print the summary as JSON");
   cmd->add_flag("--progress", c->progress, "Progress lines on stderr even when it is not a terminal");
   cmd->add_flag("-q,--quiet", c->quiet, "No progress lines");
-  cmd->add_option("-o,--output", c->output_prefix, "Write PREFIX.alpha, PREFIX.pg and PREFIX.json")->type_name("PREFIX");
+  cmd->add_option("-o,--output", c->output_prefix,
+                  "Write PREFIX.alpha, PREFIX.pg and PREFIX.json (a NAME.policy: SARSOP's .policy)")
+      ->type_name("PREFIX");
+  cmd->add_option("--format", c->output_format, "Files -o writes: pomdp-solve (.alpha/.pg/.json) or sarsop-policy")
+      ->check(CLI::IsMember({"pomdp-solve", "sarsop-policy"}))
+      ->capture_default_str();
   AddModelOptions(cmd, c->load);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }

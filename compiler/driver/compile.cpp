@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "driver/version.hpp"
 #include "emit/graph_emitters.hpp"
 #include "emit/header_emitter.hpp"
 #include "policy/certify.hpp"
+#include "policy/minimize.hpp"
 #include "solve/worker_pool.hpp"
 
 namespace ipomdpc::driver {
@@ -42,6 +44,109 @@ double PostSolveReserve(double time_limit) {
   return std::min(1.0, std::max(0.1 * time_limit, std::min(0.3, 0.25 * time_limit)));
 }
 
+namespace {
+
+// The emit stage: the artifact of the compiled graph, in the requested format (and, with
+// save_policy, as the JSON graph too).
+diag::Expected<CompileResult> Emit(const ir::Model& m, const CompileOptions& opts, const solve::ValueFunction* vf,
+                                   std::optional<std::pair<double, double>> value_bounds,
+                                   std::optional<int> horizon, CompileResult out) {
+  emit::Artifact a;
+  a.model = &m;
+  a.graph = &out.graph;
+  a.value_function = vf;
+  a.certified_value = out.certified_value;
+  a.certified_horizon = horizon;
+  a.certified_value_bounds = value_bounds;
+  a.options.name_space = opts.name_space;
+  a.options.compiler_version = kVersion;
+  a.options.solver = out.solver;
+  a.options.options_text = CanonicalOptions(opts, out.solver);
+  a.options.safe_action = out.safe_action;
+  a.options.runtime = opts.runtime;
+  a.options.layout = opts.layout;
+  a.options.belief_scalar = opts.belief_scalar;
+  diag::Expected<std::string> text = std::string();
+  switch (opts.format) {
+    case emit::Format::kCpp: text = emit::EmitCpp(a); break;
+    case emit::Format::kC: text = emit::EmitC(a); break;
+    case emit::Format::kJson: text = emit::EmitJson(a); break;
+    case emit::Format::kDot: text = emit::EmitDot(a); break;
+  }
+  if (!text) return text.take_error();
+  out.text = std::move(*text);
+  if (opts.save_policy) {
+    auto json = emit::EmitJson(a);
+    if (!json) return json.take_error();
+    out.policy_json = std::move(*json);
+  }
+  return out;
+}
+
+// --policy FILE: the file's vectors are certified as a solver's would be; a graph with exact
+// node values (ipomdpc's JSON, minimized when it was saved) is kept node for node, so every
+// format drawn from it shows the same graph, and its recorded certified value is kept when the
+// exact evaluation here agrees with it.
+diag::Expected<CompileResult> FromPolicyFile(const ir::Model& m, const CompileOptions& opts, CompileResult out) {
+  const policy::PolicyJson& p = *opts.policy;
+  out.solver = p.solver;
+  const solve::StopControl budget(opts.solver_options.time_limit);
+  policy::EvaluateOptions eo;
+  eo.horizon = opts.solver_options.horizon ? opts.solver_options.horizon : m.horizon;
+  eo.stop = &budget;
+  eo.threads = solve::ResolveThreads(opts.solver_options.threads);
+  if (!p.is_graph) {
+    policy::CertifyOptions co;
+    co.merge_tolerance = opts.merge_tolerance;
+    co.eval = eo;
+    auto certified = policy::Certify(m, p.vectors, co);
+    if (!certified) return certified.take_error();
+    out.notes += certified->notes;
+    out.graph = std::move(certified->graph);
+    out.certified_value = certified->certified_value;
+    out.value_lost = certified->value_lost;
+    return Emit(m, opts, &p.vectors, certified->value_bounds, eo.horizon, std::move(out));
+  }
+  policy::PolicyGraph g = p.graph;
+  const bool has_values = static_cast<int>(g.values.size()) == g.num_nodes();
+  if (!has_values || opts.merge_tolerance) {
+    policy::MinimizeOptions mo;
+    if (opts.merge_tolerance) mo.merge_tolerance = *opts.merge_tolerance;
+    g = policy::Minimize(g, mo);
+  }
+  policy::EvaluateOptions e2 = eo;
+  e2.bound_when_cut = true;
+  auto ev = policy::Evaluate(m, g, e2);
+  std::optional<std::pair<double, double>> bounds;
+  if (!ev) {
+    out.notes += "ipomdpc: warning: the policy graph could not be evaluated exactly (" + ev.error().message +
+                 "); no certified value\n";
+  } else if (ev->error_bound > 0) {
+    bounds = std::make_pair(ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound);
+  } else {
+    double v = ev->value_at_start;
+    if (p.certified_value && std::abs(*p.certified_value - v) <= 1e-9 * std::max(1.0, std::abs(v))) {
+      v = *p.certified_value;
+    } else if (p.certified_value) {
+      out.notes += "ipomdpc: warning: the file's certified value " + ir::FormatDouble(*p.certified_value) +
+                   " is not the graph's exact value " + ir::FormatDouble(v) + " here; using the exact value\n";
+    }
+    out.certified_value = v;
+    if (!has_values || opts.merge_tolerance) {
+      g.values.resize(static_cast<size_t>(g.num_nodes()));
+      for (int i = 0; i < g.num_nodes(); ++i) g.values[static_cast<size_t>(i)] = ev->V.row(i).transpose();
+    }
+  }
+  // The nodes' value vectors are the alpha vectors of --runtime belief.
+  solve::ValueFunction vf;
+  for (int i = 0; i < g.num_nodes() && static_cast<int>(g.values.size()) == g.num_nodes(); ++i)
+    vf.vectors.push_back({g.values[static_cast<size_t>(i)], g.action[static_cast<size_t>(i)], {}, {}});
+  out.graph = std::move(g);
+  return Emit(m, opts, &vf, bounds, eo.horizon, std::move(out));
+}
+
+}  // namespace
+
 diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& opts) {
   CompileResult out;
   out.solver = opts.solver.empty() ? solve::DefaultSolverFor(m) : opts.solver;
@@ -59,6 +164,9 @@ diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& 
   }
 
   out.safe_action = safe_action;
+
+  // A policy from a file (--policy): no solver runs.
+  if (opts.policy) return FromPolicyFile(m, opts, std::move(out));
 
   // solve
   solve::SolverOptions so = opts.solver_options;
@@ -94,32 +202,7 @@ diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& 
   out.certified_value = certified->certified_value;
   out.value_lost = certified->value_lost;
 
-  // emit
-  emit::Artifact a;
-  a.model = &m;
-  a.graph = &out.graph;
-  a.value_function = &solved->value_function;
-  a.certified_value = out.certified_value;
-  a.certified_horizon = eo.horizon;
-  a.certified_value_bounds = certified->value_bounds;
-  a.options.name_space = opts.name_space;
-  a.options.compiler_version = kVersion;
-  a.options.solver = out.solver;
-  a.options.options_text = CanonicalOptions(opts, out.solver);
-  a.options.safe_action = safe_action;
-  a.options.runtime = opts.runtime;
-  a.options.layout = opts.layout;
-  a.options.belief_scalar = opts.belief_scalar;
-  diag::Expected<std::string> text = std::string();
-  switch (opts.format) {
-    case emit::Format::kCpp: text = emit::EmitCpp(a); break;
-    case emit::Format::kC: text = emit::EmitC(a); break;
-    case emit::Format::kJson: text = emit::EmitJson(a); break;
-    case emit::Format::kDot: text = emit::EmitDot(a); break;
-  }
-  if (!text) return text.take_error();
-  out.text = std::move(*text);
-  return out;
+  return Emit(m, opts, &solved->value_function, certified->value_bounds, eo.horizon, std::move(out));
 }
 
 }  // namespace ipomdpc::driver

@@ -10,6 +10,7 @@
 #include "diag/diagnostic.hpp"
 #include "emit/artifact.hpp"
 #include "ir/model.hpp"
+#include "policy/graph_json.hpp"
 #include "policy/policy_graph.hpp"
 #include "solve/solver.hpp"
 
@@ -25,6 +26,12 @@ struct CompileOptions {
   emit::BeliefScalar belief_scalar = emit::BeliefScalar::kFloat;
   solve::SolverOptions solver_options;  ///< solver name is filled in from `solver`
   std::optional<double> merge_tolerance;  ///< --merge-tolerance V (policy::CertifyOptions)
+  /// --policy FILE (policy::ReadPolicyFile): compile this policy instead of solving. Alpha
+  /// vectors go through policy::Certify as a solver's would; a graph with node values (an
+  /// ipomdpc JSON graph, already minimized) is kept node for node and evaluated exactly; a graph
+  /// without them (a .pg) is minimized first. The stamped solver is the file's.
+  const policy::PolicyJson* policy = nullptr;
+  bool save_policy = false;  ///< also emit the JSON graph (CompileResult::policy_json)
 };
 
 struct CompileResult {
@@ -35,6 +42,7 @@ struct CompileResult {
   std::string solver;
   int safe_action = 0;        ///< index of the resolved --safe-action
   std::string notes;          ///< extraction/evaluation remarks for stderr (may be empty)
+  std::string policy_json;    ///< with save_policy: the JSON graph of `graph` (as --format json)
 };
 
 /// Canonical "key=value" lines of every option that changes the output; hashed into the header.

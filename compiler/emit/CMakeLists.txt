@@ -12,7 +12,7 @@ target_link_libraries(ipomdpc_emit
   PUBLIC ipomdpc_ir ipomdpc_solve_core
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json ipomdpc_warnings)
 # The canonical Cassandra .POMDP writer (model -> text), small and separate from the policy emitters.
-add_library(ipomdpc_emit_pomdp STATIC pomdp_writer.cpp)
+add_library(ipomdpc_emit_pomdp STATIC pomdp_writer.cpp pomdpx_writer.cpp)  # and the POMDPX writer
 target_link_libraries(ipomdpc_emit_pomdp PUBLIC ipomdpc_ir PRIVATE ipomdpc_warnings)
 
 if(IPOMDPC_BUILD_TESTS)

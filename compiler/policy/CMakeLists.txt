@@ -10,14 +10,16 @@ add_library(ipomdpc_policy STATIC
   visits.cpp
   policy_file.cpp
   pomdp_solve_files.cpp
+  sarsop_policy.cpp
   simulate.cpp
 )
 target_link_libraries(ipomdpc_policy
   PUBLIC ipomdpc_ir ipomdpc_solve_core
-  PRIVATE Threads::Threads ipomdpc_suitesparse nlohmann_json::nlohmann_json ipomdpc_warnings)
+  PRIVATE ipomdpc_xml Threads::Threads ipomdpc_suitesparse nlohmann_json::nlohmann_json ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(policy_test
     SOURCES certify_test.cpp evaluate_test.cpp minimize_test.cpp extract_test.cpp graph_json_test.cpp simulate_test.cpp
+            sarsop_policy_test.cpp
     LIBS ipomdpc_policy)
 endif()
 if(IPOMDPC_BUILD_TESTS AND TARGET ipomdpc_parse_cassandra AND TARGET ipomdpc_solve_controller AND TARGET ipomdpc_solve_point)

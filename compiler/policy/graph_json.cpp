@@ -99,6 +99,12 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
                               {"actions", &m.actions},
                               {"observations", &m.observations}})
       if (auto e = check_names(key, *names)) return *e;
+    if (j.contains("model_hash")) {
+      const std::string h = j.at("model_hash").get<std::string>(), mine = ir::ModelHash(m);
+      if (h != mine)
+        return err("the policy was made for another model: its model_hash " + h.substr(0, 16) +
+                   "... is not this model's " + mine.substr(0, 16) + "...");
+    }
     auto action_of = [&](const nlohmann::json& a, int* out) -> bool {
       if (a.is_number_integer()) {
         *out = a.get<int>();
@@ -118,6 +124,9 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
       return true;
     };
     PolicyJson out;
+    out.solver = j.value("solver", std::string("json"));
+    if (j.contains("certified_value") && j.at("certified_value").is_number())
+      out.certified_value = j.at("certified_value").get<double>();
     if (format == "ipomdpc-policy-graph") {
       out.is_graph = true;
       PolicyGraph& g = out.graph;

@@ -25,6 +25,7 @@
 //    "vectors": [{"action": 0, "values": [...]}, ...]}
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "diag/diagnostic.hpp"
@@ -44,10 +45,14 @@ struct PolicyJson {
   bool is_graph = true;
   PolicyGraph graph;
   solve::ValueFunction vectors;
+  /// What made it: a graph JSON's "solver" (else the kind of file, e.g. "pomdpsol").
+  std::string solver;
+  /// A graph JSON's "certified_value", when it records one.
+  std::optional<double> certified_value;
 };
 
-/// Parses either schema and checks it against `m` (sizes; names when present). Errors point into
-/// the file (file:line:col) where they can.
+/// Parses either schema and checks it against `m` (sizes; names and "model_hash" when present).
+/// Errors point into the file (file:line:col) where they can.
 diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::SourceFile>& file,
                                           const ir::Model& m);
 

@@ -5,6 +5,7 @@
 
 #include "policy/extract.hpp"
 #include "policy/pomdp_solve_files.hpp"
+#include "policy/sarsop_policy.hpp"
 
 namespace ipomdpc::policy {
 
@@ -22,12 +23,13 @@ diag::Expected<PolicyJson> ReadPolicyFile(const std::string& path, const ir::Mod
   auto file = diag::ReadSourceFile(path);
   if (!file) return file.take_error();
   if (ext == ".json") return ReadPolicyJson(*file, m);
-  if (ext == ".alpha") {
-    auto vf = ReadAlphaFile(*file, m);
+  if (ext == ".alpha" || ext == ".policy") {  // pomdp-solve's, or APPL SARSOP's pomdpsol's vectors
+    auto vf = ext == ".alpha" ? ReadAlphaFile(*file, m) : ReadSarsopPolicy(*file, m);
     if (!vf) return vf.take_error();
     PolicyJson p;
     p.is_graph = false;
     p.vectors = std::move(*vf);
+    p.solver = ext == ".alpha" ? "pomdp-solve" : "pomdpsol";
     return p;
   }
   if (ext == ".pg") {
@@ -44,9 +46,10 @@ diag::Expected<PolicyJson> ReadPolicyFile(const std::string& path, const ir::Mod
     PolicyJson p;
     p.is_graph = true;
     p.graph = std::move(*g);
+    p.solver = "pomdp-solve";
     return p;
   }
-  return diag::Error("unknown policy file type '" + ext + "' (expected .json, .alpha or .pg): " + path);
+  return diag::Error("unknown policy file type '" + ext + "' (expected .json, .alpha, .pg or .policy): " + path);
 }
 
 }  // namespace ipomdpc::policy

@@ -4,6 +4,7 @@
 //   .alpha  pomdp-solve alpha vectors: an alpha-vector policy (belief tracking)
 //   .pg     pomdp-solve policy graph, with the .alpha of the same stem beside it: the graph
 //           (start node = the vector best at the model's start belief; unreachable nodes dropped)
+//   .policy APPL SARSOP's alpha vectors (policy/sarsop_policy.hpp): an alpha-vector policy
 
 #include <string>
 

@@ -13,10 +13,13 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "parse/pomdpx/xml_text.hpp"
+
 namespace ipomdpc::parse {
 namespace {
 
-constexpr size_t kNoOffset = ~size_t{0};
+using xml::kNoOffset;
+using xml::Token;
 // Limits that keep a hostile file from exhausting memory before the --max-memory check.
 constexpr int64_t kMaxValues = 100'000'000;  // values of one variable
 constexpr int64_t kMaxIndex = 2'000'000'000;  // states, observations: flat indices are int32
@@ -52,11 +55,6 @@ struct StateVar {
   std::string prev, curr, factor;
   bool fully_observed = false;
   Domain domain;
-};
-
-struct Token {
-  std::string_view text;
-  size_t offset;
 };
 
 /// A CondProb or Func read into a dense table over (parents..., children...), row-major in that
@@ -104,42 +102,17 @@ class Reader {
   [[noreturn]] static void Fail(size_t offset, std::string message) {
     throw Failure{offset, std::move(message), kNoOffset, {}};
   }
-  // An element's offset: its '<' (pugixml gives the name's).
-  size_t At(const pugi::xml_node& n) const {
-    const ptrdiff_t o = n.offset_debug();
-    if (o < 0) return kNoOffset;
-    size_t off = static_cast<size_t>(o);
-    if (n.type() == pugi::node_element && off > 0 && text_[off - 1] == '<') --off;
-    return off;
-  }
-  // An attribute's offset inside its element's start tag (pugixml keeps none for attributes).
-  size_t AttrAt(const pugi::xml_node& n, const char* name) const {
-    const size_t start = At(n);
-    if (start == kNoOffset) return start;
-    const size_t end = text_.find('>', start);
-    const size_t len = std::strlen(name);
-    for (size_t p = text_.find(name, start); p != std::string::npos && p < end; p = text_.find(name, p + 1)) {
-      const char before = text_[p - 1];
-      size_t q = p + len;
-      while (q < text_.size() && (text_[q] == ' ' || text_[q] == '\t' || text_[q] == '\n' || text_[q] == '\r')) ++q;
-      if ((before == ' ' || before == '\t' || before == '\n' || before == '\r') && q < text_.size() && text_[q] == '=')
-        return p;
-    }
-    return start;
-  }
+  size_t At(const pugi::xml_node& n) const { return xml::At(text_, n); }
+  size_t AttrAt(const pugi::xml_node& n, const char* name) const { return xml::AttrAt(text_, n, name); }
 
   // ---- XML ---------------------------------------------------------------------------------
   void ParseXml() {
-    // Bytes as they are (no encoding conversion), so the library's offsets are offsets in the file.
-    const pugi::xml_parse_result r =
-        doc_.load_buffer(text_.data(), text_.size(), pugi::parse_default, pugi::encoding_utf8);
-    if (r) return;
-    std::string what = r.description();
-    if (!what.empty()) what[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(what[0])));
-    if (r.status == pugi::status_no_document_element)
-      Fail(text_.empty() ? kNoOffset : static_cast<size_t>(r.offset),
-           "malformed XML: no root element (a POMDPX file is one <pomdpx> element)");
-    Fail(static_cast<size_t>(r.offset), "malformed XML: " + what);
+    if (auto err = xml::Load(doc_, text_)) {
+      if (err->second == "malformed XML: no root element")
+        Fail(0, "malformed XML: no root element (a POMDPX file is one <pomdpx> element)");
+      Fail(err->first, err->second);
+    }
+    if (auto err = xml::CheckOneRoot(text_, doc_)) Fail(err->first, err->second);
   }
 
   static std::string ElementList(std::initializer_list<const char*> names) {
@@ -167,7 +140,7 @@ class Reader {
     for (pugi::xml_node c = parent.first_child(); c; c = c.next_sibling()) {
       if (c.type() == pugi::node_element) fn(c);
       else if (c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata)
-        Fail(At(c), "unexpected text in <" + std::string(parent.name()) + ">");
+        Fail(xml::TextAt(text_, c), "unexpected text in <" + std::string(parent.name()) + ">");
     }
   }
   pugi::xml_node Only(const pugi::xml_node& parent, const char* name, bool required) const {
@@ -183,41 +156,13 @@ class Reader {
     return found;
   }
 
-  // The whitespace-separated tokens of an element's text, with their offsets in the file.
   std::vector<Token> Tokens(const pugi::xml_node& e) const {
-    std::vector<Token> out;
-    for (pugi::xml_node c = e.first_child(); c; c = c.next_sibling()) {
-      if (c.type() == pugi::node_element)
-        Fail(At(c), "unexpected element <" + std::string(c.name()) + "> in <" + e.name() + ">");
-      if (c.type() != pugi::node_pcdata && c.type() != pugi::node_cdata) continue;
-      const std::string_view v = c.value();
-      const size_t raw = c.offset_debug() < 0 ? kNoOffset : static_cast<size_t>(c.offset_debug());
-      // Exact offsets when the text is in the file as it is (no entity, no \r\n folded).
-      const bool exact = raw != kNoOffset && raw + v.size() <= text_.size() && text_.compare(raw, v.size(), v) == 0;
-      size_t i = 0;
-      while (i < v.size()) {
-        while (i < v.size() && std::isspace(static_cast<unsigned char>(v[i]))) ++i;
-        if (i >= v.size()) break;
-        size_t j = i;
-        while (j < v.size() && !std::isspace(static_cast<unsigned char>(v[j]))) ++j;
-        out.push_back({v.substr(i, j - i), raw == kNoOffset ? At(e) : exact ? raw + i : raw});
-        i = j;
-      }
-    }
-    return out;
+    pugi::xml_node bad;
+    std::vector<Token> t = xml::Tokens(text_, e, &bad);
+    if (bad) Fail(At(bad), "unexpected element <" + std::string(bad.name()) + "> in <" + e.name() + ">");
+    return t;
   }
-  // Offset of an element's text (for errors about the whole text).
-  size_t TextAt(const pugi::xml_node& e) const {
-    for (pugi::xml_node c = e.first_child(); c; c = c.next_sibling())
-      if ((c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata) && c.offset_debug() >= 0) {
-        const std::string_view v = c.value();
-        size_t skip = 0;
-        while (skip < v.size() && std::isspace(static_cast<unsigned char>(v[skip]))) ++skip;
-        const size_t raw = static_cast<size_t>(c.offset_debug());
-        return raw + skip <= text_.size() && text_.compare(raw, v.size(), v) == 0 ? raw + skip : raw;
-      }
-    return At(e);
-  }
+  size_t TextAt(const pugi::xml_node& e) const { return xml::TextAt(text_, e); }
 
   static bool ParseDouble(std::string_view t, double& v) {
     if (!t.empty() && t[0] == '+') t.remove_prefix(1);
