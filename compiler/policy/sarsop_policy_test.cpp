@@ -69,10 +69,10 @@ TEST(SarsopPolicy, SizesAreCheckedAgainstTheModel) {
         "<AlphaVector vectorLength=\"2\" numObsValue=\"1\" numVectors=\"1\"><Vector action=\"1\" obsValue=\"0\">1</Vector></AlphaVector>\n"
         "                                                                                             ^\n");
   check("<AlphaVector vectorLength=\"2\" numObsValue=\"50\" numVectors=\"0\"></AlphaVector>",
-        "t.policy:2:32: error: numObsValue 50: this is a MOMDP policy (of a POMDPX model with fully observable "
+        "t.policy:2:31: error: numObsValue 50: this is a MOMDP policy (of a POMDPX model with fully observable "
         "variables), which ipomdpc does not read; solve a model without fullyObs variables\n"
         "<AlphaVector vectorLength=\"2\" numObsValue=\"50\" numVectors=\"0\"></AlphaVector>\n"
-        "                               ^\n");
+        "                              ^\n");
 }
 
 }  // namespace

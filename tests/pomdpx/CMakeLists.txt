@@ -4,3 +4,9 @@
 # SARSOP_POMDPSOL names it).
 ipomdpc_add_test(pomdpx_test SOURCES pomdpx_test.cpp
   LIBS ipomdpc_parse_pomdpx ipomdpc_parse_cassandra ipomdpc_sema ipomdpc_emit_pomdp ipomdpc_solve)
+# SARSOP .policy files and saved policies through the CLI (pomdpsol/pomdpeval when
+# SARSOP_POMDPSOL/SARSOP_POMDPEVAL name them).
+ipomdpc_add_test(sarsop_cli_test SOURCES sarsop_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_include_directories(sarsop_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/compiler)
+target_compile_definitions(sarsop_cli_test PRIVATE IPOMDPC_BINARY="$<TARGET_FILE:ipomdpc>")
+add_dependencies(sarsop_cli_test ipomdpc)

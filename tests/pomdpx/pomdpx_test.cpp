@@ -90,17 +90,29 @@ TEST(Pomdpx, ApplFilesHaveTheBoundsOfTheirPomdpVersions) {
   const char* dir = std::getenv("IPOMDPC_PEER_MODELS");
   if (!dir || !fs::is_directory(std::string(dir) + "/pomdpx")) GTEST_SKIP() << "IPOMDPC_PEER_MODELS is not set";
   const std::string d = dir;
-  std::vector<std::pair<std::string, std::string>> pairs = {{"Tiger", "Tiger"},
-                                                            {"Hallway", "Hallway"},
-                                                            {"Hallway2", "Hallway2"},
-                                                            {"TagAvoid", "TagAvoid"}};
+  std::vector<std::pair<std::string, std::string>> pairs = {{"Tiger", "Tiger"}, {"Hallway", "Hallway"},
+                                                            {"Hallway2", "Hallway2"}};
   const fs::path rs = fs::temp_directory_path() / ("ipomdpc_rs78_" + std::to_string(::getpid()) + ".pomdp");
-  const std::string gen = "python3 " + kSource + "/bench/point/gen_rocksample.py 7 8 " + rs.string() + " >/dev/null";
+  const std::string gen = "python3 " + kSource + "/bench/point/gen_rocksample.py 7 8 " + rs.string() + " >/dev/null 2>&1";
   const bool have_rs = std::system(gen.c_str()) == 0 && fs::exists(rs);
   for (const auto& [x, p] : pairs) {
     SCOPED_TRACE(x);
     if (!fs::exists(d + "/pomdpx/" + x + ".pomdpx") || !fs::exists(d + "/pomdp/" + p + ".pomdp")) continue;
     ExpectSameBounds(Load(d + "/pomdpx/" + x + ".pomdpx"), Load(d + "/pomdp/" + p + ".pomdp"), 1e-9);
+  }
+  // APPL's two TagAvoid files are not the same model: the target's moves in TagAvoid.pomdp
+  // hold 1/6, 1/4 and 1/2 in a few rows (5 per action), which no <ProbTable> of TagAvoid.pomdpx
+  // has. Rewards agree, and the bounds agree to 1%.
+  if (fs::exists(d + "/pomdpx/TagAvoid.pomdpx") && fs::exists(d + "/pomdp/TagAvoid.pomdp")) {
+    SCOPED_TRACE("TagAvoid");
+    const ir::Model x = Load(d + "/pomdpx/TagAvoid.pomdpx"), p = Load(d + "/pomdp/TagAvoid.pomdp");
+    const auto bx = solve::point::ComputeInitialBounds(x), bp = solve::point::ComputeInitialBounds(p);
+    for (auto [u, v] : {std::pair{bx.mdp, bp.mdp}, {bx.qmdp, bp.qmdp}, {bx.fib, bp.fib}, {bx.blind, bp.blind}})
+      EXPECT_NEAR(u, v, 0.01 * std::max(1.0, std::abs(v)));
+    std::vector<double> rx(x.R.data(), x.R.data() + x.R.size()), rp(p.R.data(), p.R.data() + p.R.size());
+    std::sort(rx.begin(), rx.end());
+    std::sort(rp.begin(), rp.end());
+    EXPECT_EQ(rx, rp);
   }
   if (have_rs && fs::exists(d + "/pomdpx/RockSample_7_8.pomdpx")) {
     SCOPED_TRACE("RockSample_7_8");

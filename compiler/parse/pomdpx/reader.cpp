@@ -67,6 +67,10 @@ struct Table {
   std::vector<int64_t> sizes, strides;
   std::vector<double> values;
   std::vector<size_t> last_entry;
+  // The nonzeros of each block (CondProb tables, after the checks): what flattening iterates.
+  std::vector<int64_t> nz_begin;
+  std::vector<int32_t> nz_index;
+  std::vector<double> nz_value;
   int64_t block() const {
     int64_t b = 1;
     for (size_t i = vars.size() - num_children; i < vars.size(); ++i) b *= sizes[i];
@@ -571,7 +575,12 @@ class Reader {
     else if (type == "DD") ReadDiagram(param, t, s);
     else if (type == "CONT") Fail(AttrAt(param, "type"), "continuous parameters (type=\"CONT\") are not supported");
     else Fail(AttrAt(param, "type"), "unknown parameter type " + Quote(type) + ": expected TBL or DD");
-    if (s != kReward) CheckDistributions(t, s);
+    if (s != kReward) {
+      CheckDistributions(t, s);
+      Compress(t);
+      std::vector<size_t>().swap(t.last_entry);
+      if (s != kBelief) std::vector<double>().swap(t.values);  // flattening reads the nonzeros only
+    }
     switch (s) {
       case kBelief: belief_tables_.push_back(std::move(t)); break;
       case kTransition: transition_tables_.push_back(std::move(t)); break;
@@ -899,6 +908,20 @@ class Reader {
     }
   }
 
+  static void Compress(Table& t) {
+    const int64_t b = t.block(), blocks = static_cast<int64_t>(t.values.size()) / b;
+    t.nz_begin.assign(1, 0);
+    for (int64_t k = 0; k < blocks; ++k) {
+      for (int64_t j = 0; j < b; ++j) {
+        const double v = t.values[static_cast<size_t>(k * b + j)];
+        if (v == 0.0) continue;
+        t.nz_index.push_back(static_cast<int32_t>(j));
+        t.nz_value.push_back(v);
+      }
+      t.nz_begin.push_back(static_cast<int64_t>(t.nz_index.size()));
+    }
+  }
+
   void CheckCoverage() {
     for (size_t k = 0; k < state_vars_.size(); ++k)
       if (!transition_defined_.count(static_cast<int>(k)))
@@ -1053,53 +1076,38 @@ class Reader {
     std::vector<std::pair<int32_t, double>> row;
     std::vector<int32_t> outer, inner;
     std::vector<double> values;
-    const int nt = static_cast<int>(transition_order_.size());
-    std::function<void(int, double)> draw_t = [&](int level, double p) {
-      if (level == nt) {
-        int64_t sp = 0;
-        for (int k = 0; k < n; ++k) sp += y[k] * state_stride_[k];
-        row.push_back({static_cast<int32_t>(sp), p});
-        return;
-      }
-      const int f = transition_order_[level];
-      const Table& t = transition_tables_[f];
+    // One row: the product of the factors drawn in `order`, each over the nonzeros of the block
+    // its parents select; `vals` receives the children's values, `leaf` the finished products.
+    auto draw = [&](auto& self, const std::vector<Table>& tabs, const std::vector<int>& order,
+                    const std::vector<std::vector<Source>>& srcs, std::vector<int>& vals, size_t level, double p,
+                    const auto& leaf) -> void {
+      if (level == order.size()) return leaf(p);
+      const int f = order[level];
+      const Table& t = tabs[static_cast<size_t>(f)];
       const size_t np = t.vars.size() - t.num_children;
-      const double* block = t.values.data() + offset(tsrc[f], np);
-      const int64_t b = t.block();
-      for (int64_t j = 0; j < b; ++j) {
-        if (block[j] == 0.0) continue;
-        int64_t rest = j;
+      const int64_t blk = offset(srcs[static_cast<size_t>(f)], np) / t.block();
+      for (int64_t q = t.nz_begin[static_cast<size_t>(blk)]; q < t.nz_begin[static_cast<size_t>(blk) + 1]; ++q) {
+        int64_t rest = t.nz_index[static_cast<size_t>(q)];
         for (size_t i = t.vars.size(); i-- > np;) {
-          y[vars_[t.vars[i]].index] = static_cast<int>(rest % t.sizes[i]);
+          vals[static_cast<size_t>(vars_[t.vars[i]].index)] = static_cast<int>(rest % t.sizes[i]);
           rest /= t.sizes[i];
         }
-        draw_t(level + 1, p * block[j]);
+        self(self, tabs, order, srcs, vals, level + 1, p * t.nz_value[static_cast<size_t>(q)], leaf);
       }
     };
-    // O: per (a, s'), the fully observable values of s', then the observation factors.
-    const int no = static_cast<int>(obs_tables_.size());
+    auto t_leaf = [&](double p) {
+      int64_t sp = 0;
+      for (int k = 0; k < n; ++k) sp += y[k] * state_stride_[k];
+      row.push_back({static_cast<int32_t>(sp), p});
+    };
     int64_t z_state = 0;
-    std::function<void(int, double)> draw_o = [&](int level, double p) {
-      if (level == no) {
-        int64_t z = z_state;
-        for (size_t k = 0; k < obs_vars_.size(); ++k) z += zv[k] * obs_var_stride_[k];
-        row.push_back({static_cast<int32_t>(z), p});
-        return;
-      }
-      const Table& t = obs_tables_[level];
-      const size_t np = t.vars.size() - t.num_children;
-      const double* block = t.values.data() + offset(osrc[level], np);
-      const int64_t b = t.block();
-      for (int64_t j = 0; j < b; ++j) {
-        if (block[j] == 0.0) continue;
-        int64_t rest = j;
-        for (size_t i = t.vars.size(); i-- > np;) {
-          zv[vars_[t.vars[i]].index] = static_cast<int>(rest % t.sizes[i]);
-          rest /= t.sizes[i];
-        }
-        draw_o(level + 1, p * block[j]);
-      }
+    auto o_leaf = [&](double p) {
+      int64_t z = z_state;
+      for (size_t k = 0; k < obs_vars_.size(); ++k) z += zv[k] * obs_var_stride_[k];
+      row.push_back({static_cast<int32_t>(z), p});
     };
+    std::vector<int> obs_order(obs_tables_.size());
+    for (size_t i = 0; i < obs_order.size(); ++i) obs_order[i] = static_cast<int>(i);
     auto flush_row = [&]() {
       bool sorted = true;
       for (size_t i = 1; i < row.size() && sorted; ++i) sorted = row[i - 1].first < row[i].first;
@@ -1129,7 +1137,7 @@ class Reader {
       values.clear();
       std::fill(x.begin(), x.end(), 0);
       for (int64_t s = 0; s < S; ++s) {
-        draw_t(0, 1.0);
+        draw(draw, transition_tables_, transition_order_, tsrc, y, 0, 1.0, t_leaf);
         flush_row();
         if (values.size() > static_cast<size_t>(kMaxIndex)) Fail(section_at, "the model is too large: T has over 2^31 entries for one action");
         for (int k = n; k-- > 0;) {
@@ -1149,7 +1157,7 @@ class Reader {
       for (int64_t sp = 0; sp < S; ++sp) {
         z_state = 0;
         for (int k = 0; k < nf && obs_factors_[k].state; ++k) z_state += y[obs_factors_[k].index] * obs_stride_[k];
-        draw_o(0, 1.0);
+        draw(draw, obs_tables_, obs_order, osrc, zv, 0, 1.0, o_leaf);
         flush_row();
         if (values.size() > static_cast<size_t>(kMaxIndex)) Fail(section_at, "the model is too large: O has over 2^31 entries for one action");
         for (int k = n; k-- > 0;) {
