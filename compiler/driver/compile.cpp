@@ -11,6 +11,7 @@
 #include "emit/header_emitter.hpp"
 #include "policy/certify.hpp"
 #include "policy/minimize.hpp"
+#include "solve/point/improve.hpp"
 #include "solve/worker_pool.hpp"
 
 namespace ipomdpc::driver {
@@ -101,6 +102,37 @@ diag::Expected<CompileResult> FromPolicyFile(const ir::Model& m, const CompileOp
     co.eval = eo;
     auto certified = policy::Certify(m, p.vectors, co);
     if (!certified) return certified.take_error();
+    // Vectors without plans (SARSOP's, pomdp-solve's .alpha) whose graph is worth less than
+    // they are: plans for them by point backups at the beliefs their policy reaches.
+    const double claimed = p.vectors.ValueAt(m.start);
+    if (certified->certified_value && m.discount < 1 &&
+        *certified->certified_value < claimed - 1e-9 * std::max(1.0, std::abs(claimed))) {
+      solve::ValueFunction seed;
+      seed.closed = true;
+      const policy::PolicyGraph& g = certified->graph;
+      for (int n = 0; n < g.num_nodes(); ++n) {
+        solve::AlphaVector v;
+        v.values = g.values[static_cast<size_t>(n)];
+        v.action = g.action[static_cast<size_t>(n)];
+        for (int z = 0; z < g.num_observations; ++z) v.successor.push_back(g.Next(n, z));
+        seed.vectors.push_back(std::move(v));
+      }
+      solve::point::ImproveOptions io;
+      io.stop = &budget;
+      io.target = claimed;
+      solve::point::ImproveReport report;
+      const solve::ValueFunction plans = solve::point::ImproveAtBeliefs(m, seed, p.vectors, io, &report);
+      auto better = policy::Certify(m, plans, co);
+      if (better && better->certified_value && *better->certified_value > *certified->certified_value) {
+        out.notes += certified->notes;
+        out.notes += fmt::format(
+            "ipomdpc: note: the vectors' graph is worth {} at the start belief, the vectors {}: plans by point "
+            "backups at {} beliefs their policy reaches ({} sweeps, {} vectors) give a graph worth {}\n",
+            ir::FormatDouble(*certified->certified_value), ir::FormatDouble(claimed), report.beliefs,
+            report.sweeps, report.vectors_added, ir::FormatDouble(*better->certified_value));
+        certified = std::move(better);
+      }
+    }
     out.notes += certified->notes;
     out.graph = std::move(certified->graph);
     out.certified_value = certified->certified_value;

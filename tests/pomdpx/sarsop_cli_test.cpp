@@ -1,12 +1,12 @@
 // SARSOP's files and saved policies through the CLI, as a SARSOP user would run them:
 //  - compile --save-policy writes the run's JSON graph; compile --policy of it gives the same
-//    header byte for byte without solving (a 2 s sarsop run against well under a second), and
-//    --format dot/json draw exactly that graph;
+//    header byte for byte without solving (a 2 s sarsop run against well under a second, and no
+//    solver progress line under --progress), and --format dot/json draw exactly that graph;
 //  - solve -o NAME.policy, then simulate/compile --policy NAME.policy;
 //  - a policy file made for another model is refused (model_hash);
 //  - with SARSOP_POMDPSOL and SARSOP_POMDPEVAL: pomdpsol's .policy of tiger and hallway simulates
-//    within pomdpeval's confidence interval and compiles to a certified value inside pomdpsol's
-//    bounds (skipped without them).
+//    to a mean inside pomdpeval's confidence interval and compiles to a certified value inside
+//    pomdpsol's bounds (skipped without them).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -49,13 +49,18 @@ TEST(SavedPolicy, CompilesToTheSameHeaderWithoutSolvingAndEveryFormatDrawsThatGr
   const double solve_seconds = Seconds(t0);
   ASSERT_EQ(first.code, 0) << first.err;
   t0 = std::chrono::steady_clock::now();
-  CliRun again = Ipomdpc("compile " + model + opts + " --policy " + (d / "graph.json").string() + " -o " +
+  // --progress: the solver, were it called, would say so on stderr ("sarsop: ... lower ...").
+  CliRun again = Ipomdpc("compile " + model + opts + " --progress --policy " + (d / "graph.json").string() + " -o " +
                          (d / "again.hpp").string());
   const double policy_seconds = Seconds(t0);
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(Slurp(d / "again.hpp"), Slurp(d / "first.hpp"));
   // The first run spent its 2 s in the solver; the second solves nothing.
   EXPECT_LT(policy_seconds, solve_seconds - 1.0) << policy_seconds << " s against " << solve_seconds << " s";
+  EXPECT_EQ(again.err.find("sarsop:"), std::string::npos) << again.err;
+  CliRun with_progress = Ipomdpc("compile " + model + " --solver sarsop --time-limit 0.5 --progress -o " +
+                                 (d / "progress.hpp").string());
+  EXPECT_NE(with_progress.err.find("sarsop:"), std::string::npos) << "the check above would see a solver call";
 
   const nlohmann::json saved = nlohmann::json::parse(Slurp(d / "graph.json"));
   ASSERT_EQ(Ipomdpc("compile " + model + opts + " --policy " + (d / "graph.json").string() + " --format json -o " +
@@ -114,15 +119,23 @@ TEST(SarsopPolicyFile, SolveWritesItAndSimulateAndCompileReadIt) {
   fs::remove_all(d);
 }
 
-// pomdpsol's policies of tiger and hallway: simulated by ipomdpc within pomdpeval's confidence
-// interval (the two intervals overlap), compiled to a certified value inside pomdpsol's bounds.
+// pomdpsol's policies of tiger and hallway: simulated by ipomdpc to a mean inside pomdpeval's
+// confidence interval, compiled to a certified value inside pomdpsol's bounds (hallway's vectors
+// come without plans; their graph alone is worth less than pomdpsol's lower bound, 0.82 against
+// 0.955 after 5 s, and point backups at the beliefs their policy reaches close the gap).
 TEST(SarsopPolicyFile, PomdpsolPoliciesAgreeWithPomdpeval) {
   const char* sol = std::getenv("SARSOP_POMDPSOL");
   const char* eval = std::getenv("SARSOP_POMDPEVAL");
   if (!sol || !eval || !fs::exists(sol) || !fs::exists(eval)) GTEST_SKIP() << "SARSOP_POMDPSOL/SARSOP_POMDPEVAL not set";
   const fs::path d = TempDir("pomdpsol");
-  // pomdpeval is slow on hallway (minutes for 2,000 runs): 300 there.
-  for (auto [name, sims] : {std::pair<const char*, int>{"tiger.95.POMDP", 2000}, {"hallway.POMDP", 300}}) {
+  // pomdpeval looks one step ahead at every step: on hallway 100 runs take minutes here. It sums
+  // the expected reward of each step's belief, so its interval is narrower than that of the
+  // sampled rewards ipomdpc simulates: ipomdpc runs more (tiger: 100,000 runs, under a second).
+  struct Case {
+    const char* name;
+    int eval_runs, runs;
+  };
+  for (auto [name, sims, runs] : {Case{"tiger.95.POMDP", 2000, 100000}, Case{"hallway.POMDP", 100, 4000}}) {
     SCOPED_TRACE(name);
     const std::string model = kPomdp + name, policy = (d / (std::string(name) + ".policy")).string();
     const std::string log = (d / "sol.txt").string(), elog = (d / "eval.txt").string();
@@ -139,17 +152,19 @@ TEST(SarsopPolicyFile, PomdpsolPoliciesAgreeWithPomdpeval) {
     }
     ASSERT_TRUE(found) << out;
     ASSERT_EQ(std::system((std::string(eval) + " " + model + " --policy-file " + policy +
-                           " --simLen 100 --simNum " + std::to_string(sims) + " > " + elog + " 2>&1").c_str()), 0);
+                           " --simLen 100 --srand 1 --simNum " + std::to_string(sims) + " > " + elog + " 2>&1").c_str()), 0);
     const std::string e = Slurp(elog);
     std::smatch em;
     ASSERT_TRUE(std::regex_search(e, em, std::regex(R"(\n\s*\d+\s+(-?[0-9.e+-]+)\s+\((-?[0-9.e+-]+),\s*(-?[0-9.e+-]+)\))")))
         << e;
     const double e_lo = std::stod(em[2]), e_hi = std::stod(em[3]);
-    CliRun sim = Ipomdpc("simulate " + model + " --policy " + policy + " --runs 4000 --steps 100 --json");
+    CliRun sim = Ipomdpc("simulate " + model + " --policy " + policy + " --runs " + std::to_string(runs) +
+                         " --steps 100 --json");
     ASSERT_EQ(sim.code, 0) << sim.err;
     const nlohmann::json s = nlohmann::json::parse(sim.out);
-    EXPECT_LE(s["ci95"][0].get<double>(), e_hi) << sim.out << e;
-    EXPECT_GE(s["ci95"][1].get<double>(), e_lo) << sim.out << e;
+    // ipomdpc's mean inside pomdpeval's 95% interval.
+    EXPECT_GE(s["mean"].get<double>(), e_lo) << sim.out << e;
+    EXPECT_LE(s["mean"].get<double>(), e_hi) << sim.out << e;
     CliRun c = Ipomdpc("compile " + model + " --policy " + policy + " --format json -q -o " + (d / "g.json").string());
     ASSERT_EQ(c.code, 0) << c.err;
     const double certified = nlohmann::json::parse(Slurp(d / "g.json"))["certified_value"];

@@ -12,12 +12,13 @@ add_library(ipomdpc_solve_point STATIC
   hsvi2.cpp
   sarsop.cpp
   point_solvers.cpp
+  improve.cpp
 )
 target_link_libraries(ipomdpc_solve_point PUBLIC ipomdpc_solve_core PRIVATE fmt::fmt ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_point_test SOURCES point_solvers_test.cpp LIBS ipomdpc_solve ipomdpc_solve_point)
 endif()
 if(IPOMDPC_BUILD_TESTS)
-  ipomdpc_add_test(solve_point_benchmarks_test SOURCES point_benchmarks_test.cpp
+  ipomdpc_add_test(solve_point_benchmarks_test SOURCES point_benchmarks_test.cpp improve_test.cpp
     LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_parse_cassandra ipomdpc_policy)
 endif()
