@@ -2,11 +2,14 @@
 // tiger.95.POMDP, APPL's POMDPX files against their .POMDP versions (IPOMDPC_PEER_MODELS, e.g.
 // /work/peers/models with pomdp/ and pomdpx/; skipped without it), and export --format pomdpx
 // read back to the same model hash for every model in models/, the shared benchmarks and
-// tests/pomdpx/, then accepted by APPL's pomdpsol when SARSOP_POMDPSOL names it.
+// tests/pomdpx/, then accepted by APPL's pomdpsol when SARSOP_POMDPSOL names it; and the
+// POMDPX files APPL's pomdpconvert writes from .POMDP files (SARSOP_POMDPCONVERT).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -28,7 +31,8 @@ const std::string kSource = IPOMDPC_SOURCE_DIR;
 
 ir::Model Load(const std::string& path) {
   diag::Sink sink;
-  const std::string ext = fs::path(path).extension().string();
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   diag::Expected<ir::Model> m = diag::Error("unknown extension");
   if (ext == ".pomdpx") {
     m = parse::ParsePomdpxFile(path, {}, sink);
@@ -84,8 +88,10 @@ TEST(Pomdpx, OurConstructFilesHaveTheBoundsOfTheirHandWrittenPomdp) {
   }
 }
 
-// APPL's POMDPX files of the classic models against their .POMDP versions. RockSample_7_8.pomdp
-// is not in APPL's tree: bench/point/gen_rocksample.py writes it (byte-identical to APPL's).
+// APPL's POMDPX files of the classic models against their .POMDP versions. APPL's
+// RockSample_7_8.pomdp (18.9 MB) is not in the stored mirror of its tree (the blob is missing):
+// bench/point/gen_rocksample.py 7 8 writes the same model in its own layout (16.2 MB, not the
+// same bytes), whose bounds agree with APPL's RockSample_7_8.pomdpx to ~2e-12.
 TEST(Pomdpx, ApplFilesHaveTheBoundsOfTheirPomdpVersions) {
   const char* dir = std::getenv("IPOMDPC_PEER_MODELS");
   if (!dir || !fs::is_directory(std::string(dir) + "/pomdpx")) GTEST_SKIP() << "IPOMDPC_PEER_MODELS is not set";
@@ -102,7 +108,9 @@ TEST(Pomdpx, ApplFilesHaveTheBoundsOfTheirPomdpVersions) {
   }
   // APPL's two TagAvoid files are not the same model: the target's moves in TagAvoid.pomdp
   // hold 1/6, 1/4 and 1/2 in a few rows (5 per action), which no <ProbTable> of TagAvoid.pomdpx
-  // has. Rewards agree, and the bounds agree to 1%.
+  // has (pomdpsol's own first upper bound differs too: 1.58393 on the .pomdpx, 1.58576 on the
+  // .pomdp). Rewards agree, and the bounds agree to 1%. pomdpconvert's POMDPX of TagAvoid.pomdp
+  // has its bounds to 1e-9 (PomdpconvertFilesHaveTheBoundsOfTheirPomdp).
   if (fs::exists(d + "/pomdpx/TagAvoid.pomdpx") && fs::exists(d + "/pomdp/TagAvoid.pomdp")) {
     SCOPED_TRACE("TagAvoid");
     const ir::Model x = Load(d + "/pomdpx/TagAvoid.pomdpx"), p = Load(d + "/pomdp/TagAvoid.pomdp");
@@ -131,6 +139,39 @@ TEST(Pomdpx, ApplFilesHaveTheBoundsOfTheirPomdpVersions) {
   }
   std::error_code ec;
   fs::remove(rs, ec);
+}
+
+// POMDPX files that APPL itself writes: pomdpconvert (SARSOP_POMDPCONVERT names it; skipped
+// without) turns each .POMDP of the shared benchmarks and of IPOMDPC_PEER_MODELS (Hallway2, and
+// TagAvoid, whose factored TagAvoid.pomdpx is another model, above) into NAME.POMDPx (one state variable,
+// <NumValues>, full <ProbTable>s and `-` instances), whose bounds must be the .POMDP's to 1e-9.
+// network.POMDP starts uniform over 7 states, which pomdpconvert prints as 0.142857 (6 digits):
+// 1e-3 there.
+TEST(Pomdpx, PomdpconvertFilesHaveTheBoundsOfTheirPomdp) {
+  const char* conv = std::getenv("SARSOP_POMDPCONVERT");
+  if (!conv || !fs::exists(conv)) GTEST_SKIP() << "SARSOP_POMDPCONVERT is not set";
+  std::vector<std::string> models;
+  for (const auto& e : fs::directory_iterator(kBench + "/pomdp")) models.push_back(e.path().string());
+  if (const char* dir = std::getenv("IPOMDPC_PEER_MODELS"))
+    for (const char* name : {"Hallway2", "TagAvoid"})
+      if (fs::exists(std::string(dir) + "/pomdp/" + name + ".pomdp")) models.push_back(std::string(dir) + "/pomdp/" + name + ".pomdp");
+  std::sort(models.begin(), models.end());
+  const fs::path dir = fs::temp_directory_path() / ("ipomdpc_pomdpconvert_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  int n = 0;
+  for (const std::string& path : models) {
+    SCOPED_TRACE(path);
+    const fs::path copy = dir / fs::path(path).filename();
+    fs::copy_file(path, copy, fs::copy_options::overwrite_existing);
+    const std::string cmd = "cd " + dir.string() + " && " + conv + " " + copy.filename().string() + " > log.txt 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string x = copy.string() + "x";  // pomdpconvert appends an x to the name
+    ASSERT_TRUE(fs::exists(x)) << x;
+    ExpectSameBounds(Load(x), Load(path), fs::path(path).stem() == "network" ? 1e-3 : 1e-9);
+    ++n;
+  }
+  EXPECT_GE(n, 11);
+  fs::remove_all(dir);
 }
 
 // Models to round-trip: models/, the shared benchmarks, tests/pomdpx/.

@@ -543,7 +543,6 @@ class Reader {
         if (!fresh)
           throw Failure{v.offset, "a second distribution for " + Quote(v.text) + " in <" + SectionName(s) + ">",
                         it->second, "the first one"};
-        if (s == kBelief && k == Kind::kCurr) id_prev_fix_.push_back(id);
         t.vars.push_back(s == kBelief && k == Kind::kCurr ? var_index_.at(state_vars_[vars_[id].index].prev) : id);
       }
       t.num_children = static_cast<int>(vt.size());
@@ -1280,7 +1279,6 @@ class Reader {
   std::vector<ObsFactor> obs_factors_;
   int64_t num_states_ = 0, num_obs_ = 1;
   std::unordered_map<int, size_t> belief_defined_, transition_defined_, obs_defined_;
-  std::vector<int> id_prev_fix_;
   std::vector<Table> belief_tables_, transition_tables_, obs_tables_, reward_tables_;
   std::vector<int> transition_order_;
   std::unordered_map<std::string, pugi::xml_node> templates_;
