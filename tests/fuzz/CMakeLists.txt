@@ -79,5 +79,11 @@ if(IPOMDPC_FUZZ)
 endif()
 ipomdpc_fuzz_target(fuzz_policy_readers ${_fuzz_dir}/fuzz_policy_readers.cpp
                     LIBS ipomdpc_policy ipomdpc_parse_cassandra SEEDS ${_fuzz_dir}/seeds/policy)
+# APPL's XML formats: POMDPX models and SARSOP .policy files (each input read both ways).
+if(TARGET ipomdpc_parse_pomdpx)
+  ipomdpc_fuzz_target(fuzz_pomdpx ${_fuzz_dir}/fuzz_pomdpx.cpp LIBS ipomdpc_parse_pomdpx ipomdpc_policy
+                      SEEDS ${_bench}/pomdpx ${PROJECT_SOURCE_DIR}/tests/pomdpx ${PROJECT_SOURCE_DIR}/tests/bad/pomdpx
+                            ${_fuzz_dir}/seeds/sarsop)
+endif()
 ipomdpc_fuzz_target(fuzz_runtime ${_fuzz_dir}/fuzz_runtime.cpp LIBS ${_fuzz_policy_targets}
                     SEEDS ${_fuzz_dir}/seeds/runtime)
