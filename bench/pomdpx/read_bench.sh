@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Reading RockSample[7,8] as POMDPX against its .POMDP (the issue's figure): median wall time
-# and peak RSS of `ipomdpc check` over RUNS runs each (default 5), and APPL's load time when
+# Reading RockSample[7,8] as POMDPX against its .POMDP (the issue's figure): median CPU time
+# (user + sys; steadier than wall time on a shared machine), median wall time and peak RSS of
+# `ipomdpc check` over RUNS runs each (default 5), and APPL's load time when
 # SARSOP_POMDPSOL names pomdpsol (its "loading time", one run).
 #
 #   bench/pomdpx/read_bench.sh [BUILD_DIR] [POMDPX_FILE]
@@ -16,19 +17,20 @@ p=/tmp/ipomdpc-rs-7-8.pomdp
 [[ -f "$p" && "$p" -nt "$root/bench/point/gen_rocksample.py" ]] || python3 "$root/bench/point/gen_rocksample.py" 7 8 "$p" 2>/dev/null
 runs="${RUNS:-5}"
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-echo "| file | bytes | median wall s (of $runs) | peak RSS MiB | pomdpsol loading s |"
-echo "|---|---|---|---|---|"
+echo "| file | bytes | median CPU s (of $runs) | median wall s | peak RSS MiB | pomdpsol loading s |"
+echo "|---|---|---|---|---|---|"
 for f in "$x" "$p"; do
-  ts=()
+  ts=() cs=()
   for ((r = 0; r < runs; r++)); do
-    /usr/bin/time -f "%e %M" -o /tmp/ipomdpc-read-time "$build/ipomdpc" check "$f" > /dev/null
-    read -r s k < /tmp/ipomdpc-read-time
+    /usr/bin/time -f "%e %U %S %M" -o /tmp/ipomdpc-read-time "$build/ipomdpc" check "$f" > /dev/null
+    read -r s u y k < /tmp/ipomdpc-read-time
     ts+=("$s")
+    cs+=("$(awk -v u="$u" -v y="$y" 'BEGIN { printf "%.2f", u + y }')")
   done
   load="-"
   if [[ -n "${SARSOP_POMDPSOL:-}" ]]; then
     load=$(cd /tmp && timeout 120 "$SARSOP_POMDPSOL" --timeout 0.01 -o /tmp/ipomdpc-read.policy "$f" 2>&1 |
            grep -o "loading time : [0-9.]*" | awk '{print $4}' || true)
   fi
-  echo "| $(basename "$f") | $(stat -c %s "$f") | $(printf '%s\n' "${ts[@]}" | median) | $((k / 1024)) | ${load:--} |"
+  echo "| $(basename "$f") | $(stat -c %s "$f") | $(printf '%s\n' "${cs[@]}" | median) | $(printf '%s\n' "${ts[@]}" | median) | $((k / 1024)) | ${load:--} |"
 done

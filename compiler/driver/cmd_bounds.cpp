@@ -25,7 +25,7 @@ void AddBoundsCommand(CLI::App& app) {
     LoadOptions load;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   cmd->add_flag("--json", args->json, "Print a JSON object instead of text");
   AddModelOptions(cmd, args->load);
   cmd->callback([args] {

@@ -12,7 +12,7 @@ void AddCheckCommand(CLI::App& app) {
     LoadOptions load;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   AddModelOptions(cmd, args->load);
   cmd->callback([args] {
     diag::Sink sink;

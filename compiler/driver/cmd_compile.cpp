@@ -117,7 +117,7 @@ int Run(CompileCommand& c) {
 void AddCompileCommand(CLI::App& app) {
   auto c = std::make_shared<CompileCommand>();
   CLI::App* cmd = app.add_subcommand("compile", "Compile a model into a policy header (C++/C) or a policy graph (JSON/DOT)");
-  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   cmd->add_option("-o,--output", c->output, "Output file (written atomically, only when its content changes)")->type_name("FILE");
   cmd->add_option("--format", c->format, "Output format")->capture_default_str()->check(CLI::IsMember({"cpp", "c", "json", "dot"}));
   cmd->add_option("--solver", c->opts.solver, "Solver: " + [] {

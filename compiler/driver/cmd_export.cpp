@@ -13,7 +13,7 @@ void AddExportCommand(CLI::App& app) {
     LoadOptions load;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   cmd->add_option("--format", args->format, "Output format (default: pomdpx for a .pomdpx output, else pomdp)")
       ->check(CLI::IsMember({"pomdp", "pomdpx"}));
   cmd->add_option("-o,--output", args->output, "Output file ('-' for stdout)")->required();

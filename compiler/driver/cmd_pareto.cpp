@@ -77,7 +77,7 @@ void AddParetoCommand(CLI::App& app) {
   auto c = std::make_shared<ParetoCommand>();
   CLI::App* cmd =
       app.add_subcommand("pareto", "Certified value against policy-graph node budget (BPI + controller NLP)");
-  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   cmd->add_option("--max-nodes", c->budgets, "Node budgets, comma-separated")
       ->delimiter(',')
       ->capture_default_str()

@@ -81,7 +81,7 @@ void AddSimulateCommand(CLI::App& app) {
   auto c = std::make_shared<SimulateCommand>();
   CLI::App* cmd =
       app.add_subcommand("simulate", "Monte Carlo return of a policy with a 95% confidence interval");
-  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   cmd->add_option("--policy", c->policy_path,
                   "Policy: .json (graph or alpha vectors), .alpha, .pg (with its .alpha) or SARSOP .policy")
       ->required()

@@ -182,7 +182,7 @@ int Run(SolveCommand& c) {
 void AddSolveCommand(CLI::App& app) {
   auto c = std::make_shared<SolveCommand>();
   CLI::App* cmd = app.add_subcommand("solve", "Solve a model and report its value function (alpha vectors, policy graph)");
-  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   cmd->add_option("--solver", c->opts.solver, "Solver: " + Join(solve::SolverNames()) + " (default: by model size)")
       ->check(CLI::IsMember(solve::SolverNames()));
   cmd->add_option("--horizon", c->horizon, "Finite horizon: exactly N backups (default: to convergence)")
