@@ -2,8 +2,8 @@
 //             [--time-limit S] [--progress]
 // Solves one model (Cassandra .POMDP, or .ipomdp through the language front end) with one registered solver and prints a one-line JSON record
 // (solver, model, value_at_start, vectors, iterations, converged, seconds, peak RSS in KiB).
-// Used by bench/exact/run_exact_bench.sh; kept apart from the driver so it links only the
-// front end and the solvers.
+// Used by bench/exact/run_exact_bench.sh; the model is loaded as `ipomdpc` loads it
+// (pipeline::LoadModel) and the solver run directly, without the policy stage.
 
 #include <sys/resource.h>
 
@@ -11,8 +11,7 @@
 #include <cstring>
 #include <string>
 
-#include "parse/cassandra/parser.hpp"
-#include "sema/lower.hpp"
+#include "pipeline/load.hpp"
 #include "solve/solver.hpp"
 
 using namespace ipomdpc;
@@ -27,13 +26,13 @@ int main(int argc, char** argv) {
   for (int i = 3; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-    if (a == "--lp") opts.lp = next();
+    if (a == "--lp") opts.exact.lp = next();
     else if (a == "--threads") opts.threads = std::stoi(next());
-    else if (a == "--epsilon") opts.epsilon = std::stod(next());
+    else if (a == "--epsilon") opts.exact.epsilon = std::stod(next());
     else if (a == "--horizon") opts.horizon = std::stoi(next());
     else if (a == "--time-limit") opts.time_limit = std::stod(next());
     else if (a == "--progress") opts.progress = true;
-    else if (a == "--prune-tolerance") opts.prune_tolerance = std::stod(next());
+    else if (a == "--prune-tolerance") opts.exact.prune_tolerance = std::stod(next());
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -41,9 +40,7 @@ int main(int argc, char** argv) {
   }
   diag::Sink sink;
   const std::string path = argv[1];
-  const bool ipomdp = path.size() > 7 && path.compare(path.size() - 7, 7, ".ipomdp") == 0;
-  auto m = ipomdp ? sema::LoadIpomdpFile(path, sema::LowerOptions{}, sink)
-                  : parse::ParseCassandraFile(path, parse::CassandraOptions{}, sink);
+  auto m = pipeline::LoadModel(path, {}, sink);
   if (!m) {
     std::fprintf(stderr, "%s", diag::Render(m.error()).c_str());
     return 1;
@@ -53,8 +50,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s", diag::Render(solver.error()).c_str());
     return 1;
   }
-  solve::StopControl stop(opts.time_limit);
-  solve::StopControl::InstallSignalHandler();
+  core::StopControl stop(opts.time_limit);
+  core::StopControl::InstallSignalHandler();
   auto r = (**solver)(*m, stop);
   if (!r) {
     std::fprintf(stderr, "%s", diag::Render(r.error()).c_str());

@@ -17,9 +17,9 @@
 #include <optional>
 #include <string>
 
-#include "parse/cassandra/parser.hpp"
+#include "pipeline/load.hpp"
 #include "solve/solver.hpp"
-#include "solve/stop.hpp"
+#include "core/stop.hpp"
 
 namespace {
 double CpuSeconds() {
@@ -49,11 +49,11 @@ int main(int argc, char** argv) {
   const bool wall = std::getenv("POINT_BENCH_WALL") != nullptr;
   // The wall-clock limit is a safety net; the CPU budget stops the solver (as Ctrl-C would).
   opts.time_limit = wall ? budget : 20 * budget + 10;
-  opts.precision = argc > 4 ? std::stod(argv[4]) : 1e-3;
+  opts.point.precision = argc > 4 ? std::stod(argv[4]) : 1e-3;
   opts.progress = std::getenv("POINT_BENCH_PROGRESS") != nullptr;
-  solve::StopControl load_clock;
+  core::StopControl load_clock;
   diag::Sink sink;
-  auto model = parse::ParseCassandraFile(path, {}, sink);
+  auto model = pipeline::LoadModel(path, {}, sink);
   if (!model) {
     std::fprintf(stderr, "point_bench: cannot load %s: %s\n", path.c_str(), model.error().message.c_str());
     return 1;
@@ -65,10 +65,10 @@ int main(int argc, char** argv) {
   std::optional<double> time_to_1pct;
   double cpu0 = 0;
   double last_t = 0;
-  opts.observer = [&](double wall_t, double lo, double up) {
+  opts.point.observer = [&](double wall_t, double lo, double up) {
     double t = wall ? wall_t : CpuSeconds() - cpu0;
     last_t = t;
-    if (!wall && t >= budget) solve::StopControl::Interrupt();
+    if (!wall && t >= budget) core::StopControl::Interrupt();
     for (int i = 0; i < 3; ++i)
       if (t <= marks[i]) at_mark[i] = std::make_pair(lo, up);
     last = {lo, up};
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "point_bench: %s\n", solver.error().message.c_str());
     return 2;
   }
-  solve::StopControl stop(opts.time_limit);
+  core::StopControl stop(opts.time_limit);
   cpu0 = CpuSeconds();
   auto res = (**solver)(*model, stop);
   if (!res) {

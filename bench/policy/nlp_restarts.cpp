@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "load_model.hpp"
+#include "pipeline/load.hpp"
 #include "solve/controller/nlp_controller.hpp"
 
 using namespace ipomdpc;
@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: nlp_restarts MODEL NODES SEEDS [REFERENCE]\n");
     return 2;
   }
-  auto m = bench::LoadModel(argv[1]);
+  diag::Sink sink;
+  auto m = pipeline::LoadModel(argv[1], {}, sink);
   if (!m) {
     std::fprintf(stderr, "%s\n", m.error().message.c_str());
     return 1;
@@ -38,10 +39,11 @@ int main(int argc, char** argv) {
   int total = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
     solve::SolverOptions o;
-    o.max_nodes = nodes;
+    o.controller.max_nodes = nodes;
     o.seed = static_cast<uint64_t>(seed);
-    solve::StopControl stop(120.0);
-    auto r = solve::controller::RunNlp(*m, o, stop, 2);  // one belief-grounded, one random start
+    core::StopControl stop(120.0);
+    o.controller.nlp.restarts = 2;  // one belief-grounded, one random start
+    auto r = solve::controller::RunNlp(*m, o, stop);
     if (!r) {
       std::printf("seed %d: %s\n", seed, r.error().message.c_str());
       continue;

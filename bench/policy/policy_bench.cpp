@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "load_model.hpp"
-#include "policy/evaluate.hpp"
+#include "pipeline/load.hpp"
+#include "core/evaluate.hpp"
 #include "policy/extract.hpp"
 #include "policy/minimize.hpp"
 #include "solve/solver.hpp"
@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
       path = arg.substr(0, c);
       solver = arg.substr(c + 1);
     }
-    auto m = bench::LoadModel(path);
+    diag::Sink sink;
+    auto m = pipeline::LoadModel(path, {}, sink);
     if (!m) {
       std::printf("%s: %s\n", path.c_str(), m.error().message.c_str());
       continue;
@@ -53,13 +54,13 @@ int main(int argc, char** argv) {
     solve::SolverOptions o;
     o.solver = solver;
     o.time_limit = time_limit;
-    o.max_nodes = 16;
+    o.controller.max_nodes = 16;
     auto s = solve::MakeSolver(o);
     if (!s) {
       std::printf("%s: %s\n", path.c_str(), s.error().message.c_str());
       continue;
     }
-    solve::StopControl stop(o.time_limit);
+    core::StopControl stop(o.time_limit);
     const double t0 = Now();
     auto r = (**s)(*m, stop);
     const double t1 = Now();
@@ -73,8 +74,8 @@ int main(int argc, char** argv) {
       std::printf("%s: %s\n", path.c_str(), g.error().message.c_str());
       continue;
     }
-    policy::PolicyGraph mg = policy::Minimize(*g);
-    auto ev = policy::Evaluate(*m, mg);
+    core::PolicyGraph mg = policy::Minimize(*g);
+    auto ev = core::Evaluate(*m, mg);
     const double t2 = Now();
     std::string name = m->name.empty() ? path : m->name;
     std::printf("%-22s %-9s %6s %7zu %7d %13d %13.6f %9.6f %9.2f %9.3f\n", name.c_str(), solver.c_str(),

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   m.name = argv[2];
   m.actions = {"follow", "seize"};
   for (int z = 0; z < Z; ++z) m.observations.push_back("z" + std::to_string(z));
-  policy::PolicyGraph g;
+  core::PolicyGraph g;
   g.num_observations = Z;
   std::mt19937_64 rng(42);
   for (int n = 0; n < N; ++n) g.action.push_back(static_cast<int>(rng() % 2));

@@ -1,9 +1,9 @@
-configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/driver/version.hpp @ONLY)
-
-# The `ipomdpc` executable: main.cpp plus one cmd_*.cpp per subcommand.
+# The `ipomdpc` executable: main.cpp plus one cmd_*.cpp per subcommand, over the pipeline
+# library; load.cpp and solver_flags.cpp hold the flags and model loading the commands share.
 add_executable(ipomdpc
   main.cpp
   load.cpp
+  solver_flags.cpp
   summary.cpp
   cmd_check.cpp
   cmd_info.cpp
@@ -13,28 +13,20 @@ add_executable(ipomdpc
   cmd_simulate.cpp
   cmd_pareto.cpp
   cmd_bounds.cpp
-  compile.cpp
 )
-target_include_directories(ipomdpc PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR}/compiler)
+target_include_directories(ipomdpc PRIVATE ${PROJECT_SOURCE_DIR}/compiler)
 target_link_libraries(ipomdpc PRIVATE
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt ipomdpc_warnings
-  ipomdpc_parse_cassandra ipomdpc_emit_pomdp
-  ipomdpc_emit ipomdpc_policy ipomdpc_solve)
-target_link_libraries(ipomdpc PRIVATE ipomdpc_sema)  # the .ipomdp front end
-target_link_libraries(ipomdpc PRIVATE ipomdpc_emit_alpha)  # solve: .alpha/.pg/JSON writers
+  ipomdpc_pipeline ipomdpc_emit_pomdp ipomdpc_emit_alpha ipomdpc_solve_point)
 set_target_properties(ipomdpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_executable(ipomdpc::ipomdpc ALIAS ipomdpc)
 
-# The policy stage through the CLI (solve/compile/pareto on the shared benchmarks).
 if(IPOMDPC_BUILD_TESTS)
-  ipomdpc_add_test(driver_policy_cli_test SOURCES policy_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
-  target_compile_definitions(driver_policy_cli_test PRIVATE IPOMDPC_BINARY="$<TARGET_FILE:ipomdpc>")
-  add_dependencies(driver_policy_cli_test ipomdpc)
-endif()
-
-# `ipomdpc bounds` through the CLI, against hand-derived and pomdp-solve's values.
-if(IPOMDPC_BUILD_TESTS)
-  ipomdpc_add_test(driver_bounds_cli_test SOURCES bounds_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
-  target_compile_definitions(driver_bounds_cli_test PRIVATE IPOMDPC_BINARY="$<TARGET_FILE:ipomdpc>")
-  add_dependencies(driver_bounds_cli_test ipomdpc)
+  # The policy stage through the CLI (solve/compile/pareto on the shared benchmarks), and
+  # `ipomdpc bounds` against hand-derived and pomdp-solve's values.
+  foreach(t policy_cli bounds_cli)
+    ipomdpc_add_test(driver_${t}_test SOURCES ${t}_test.cpp LIBS nlohmann_json::nlohmann_json ipomdpc_test_support)
+    target_compile_definitions(driver_${t}_test PRIVATE IPOMDPC_BINARY="$<TARGET_FILE:ipomdpc>")
+    add_dependencies(driver_${t}_test ipomdpc)
+  endforeach()
 endif()

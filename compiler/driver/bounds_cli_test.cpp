@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "cli_test_run.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 
 const std::string kPomdp = std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/";
 
-using ipomdpc::testing::CliRun;
-using ipomdpc::testing::Ipomdpc;
+using ipomdpc::support::CliRun;
+using ipomdpc::support::Ipomdpc;
 
 nlohmann::json Bounds(const std::string& model) {
   CliRun r = Ipomdpc("bounds " + kPomdp + model + " --json");

@@ -12,7 +12,7 @@
 #include "ir/model.hpp"
 #include "solve/point/bounds.hpp"
 #include "solve/point/point_common.hpp"
-#include "solve/stop.hpp"
+#include "core/stop.hpp"
 
 namespace ipomdpc::driver {
 
@@ -20,22 +20,20 @@ void AddBoundsCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "bounds", "Print bounds on the optimal value at the start belief (MDP, QMDP, FIB, blind policy)");
   struct Args {
-    std::string model;
+    ModelFlags model;
     bool json = false;
-    LoadOptions load;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("MODEL", args->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_flag("--json", args->json, "Print a JSON object instead of text");
-  AddModelOptions(cmd, args->load);
+  AddModelFlags(cmd, args->model);
   cmd->callback([args] {
-    diag::Sink sink;
-    auto model = LoadModel(args->model, args->load, sink);
-    PrintDiagnostics(sink);
-    if (!model) return SetExitCode(ReportError(model.error()));
+    int exit_code = kExitOk;
+    auto model = LoadForCommand(args->model, &exit_code);
+    if (!model) return SetExitCode(exit_code);
     if (auto err = solve::point::CheckPointModel(*model)) return SetExitCode(ReportError(*err));
-    solve::StopControl::InstallSignalHandler();
-    solve::StopControl stop;
+    core::StopControl::InstallSignalHandler();
+    core::StopControl stop;
     solve::point::InitialBounds b = solve::point::ComputeInitialBounds(*model, &stop);
     const std::string& blind_action = model->actions[b.blind_action];
     if (args->json) {
@@ -47,7 +45,7 @@ void AddBoundsCommand(CLI::App& app) {
       j["gap"] = b.fib - b.blind;
       j["fib_iterations"] = b.fib_iterations;
       j["blind_iterations"] = b.blind_iterations;
-      j["interrupted"] = solve::StopControl::Interrupted();
+      j["interrupted"] = core::StopControl::Interrupted();
       std::fputs((j.dump(2) + "\n").c_str(), stdout);
     } else {
       std::string out;
@@ -57,7 +55,7 @@ void AddBoundsCommand(CLI::App& app) {
       out += fmt::format("  upper  FIB    {}  ({} iterations)\n", ir::FormatDouble(b.fib), b.fib_iterations);
       out += fmt::format("  lower  blind  {}  (always '{}')\n", ir::FormatDouble(b.blind), blind_action);
       out += fmt::format("  gap (FIB - blind) {}\n", ir::FormatDouble(b.fib - b.blind));
-      if (solve::StopControl::Interrupted()) out += "  (interrupted: the bounds are valid but not converged)\n";
+      if (core::StopControl::Interrupted()) out += "  (interrupted: the bounds are valid but not converged)\n";
       std::fputs(out.c_str(), stdout);
     }
     SetExitCode(kExitOk);

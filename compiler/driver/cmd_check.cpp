@@ -7,18 +7,13 @@ namespace ipomdpc::driver {
 
 void AddCheckCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("check", "Validate a model and print a one-paragraph summary");
-  struct Args {
-    std::string model;
-    LoadOptions load;
-  };
-  auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
-  AddModelOptions(cmd, args->load);
-  cmd->callback([args] {
-    diag::Sink sink;
-    auto model = LoadModel(args->model, args->load, sink);
-    PrintDiagnostics(sink);
-    if (!model) return SetExitCode(ReportError(model.error()));
+  auto model_flags = std::make_shared<ModelFlags>();
+  cmd->add_option("MODEL", model_flags->path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  AddModelFlags(cmd, *model_flags);
+  cmd->callback([model_flags] {
+    int exit_code = kExitOk;
+    auto model = LoadForCommand(*model_flags, &exit_code);
+    if (!model) return SetExitCode(exit_code);
     std::fputs(SummaryParagraph(*model, ir::ModelHash(*model)).c_str(), stdout);
     SetExitCode(kExitOk);
   });

@@ -8,19 +8,18 @@ namespace ipomdpc::driver {
 void AddExportCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("export", "Write a model in another format (canonical Cassandra .POMDP)");
   struct Args {
-    std::string model, format = "pomdp", output;
-    LoadOptions load;
+    ModelFlags model;
+    std::string format = "pomdp", output;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("MODEL", args->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("--format", args->format, "Output format")->check(CLI::IsMember({"pomdp"}))->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output file ('-' for stdout)")->required();
-  AddModelOptions(cmd, args->load);
+  AddModelFlags(cmd, args->model);
   cmd->callback([args] {
-    diag::Sink sink;
-    auto model = LoadModel(args->model, args->load, sink);
-    PrintDiagnostics(sink);
-    if (!model) return SetExitCode(ReportError(model.error()));
+    int exit_code = kExitOk;
+    auto model = LoadForCommand(args->model, &exit_code);
+    if (!model) return SetExitCode(exit_code);
     const std::string text = emit::WritePomdp(*model);
     if (args->output == "-") {
       std::fwrite(text.data(), 1, text.size(), stdout);

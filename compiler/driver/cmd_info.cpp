@@ -18,19 +18,17 @@ std::string NameList(const std::vector<std::string>& names, size_t limit = 20) {
 void AddInfoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Print a model's summary (sizes, nonzeros, hash, structure)");
   struct Args {
-    std::string model;
+    ModelFlags model;
     bool json = false;
-    LoadOptions load;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("MODEL", args->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_flag("--json", args->json, "Print a JSON object instead of text");
-  AddModelOptions(cmd, args->load);
+  AddModelFlags(cmd, args->model);
   cmd->callback([args] {
-    diag::Sink sink;
-    auto model = LoadModel(args->model, args->load, sink);
-    PrintDiagnostics(sink);
-    if (!model) return SetExitCode(ReportError(model.error()));
+    int exit_code = kExitOk;
+    auto model = LoadForCommand(args->model, &exit_code);
+    if (!model) return SetExitCode(exit_code);
     const std::string hash = ir::ModelHash(*model);
     if (args->json) {
       std::fputs((SummaryJson(*model, hash).dump(2) + "\n").c_str(), stdout);

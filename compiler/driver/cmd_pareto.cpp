@@ -1,5 +1,5 @@
 // `ipomdpc pareto MODEL [--max-nodes 1,2,4,8,16] [--no-nlp] [--time-limit S] [--seed S] [--json] [--timing]`
-// Certified value against node budget (solve/controller/pareto.hpp): the curve a firmware
+// Certified value against node budget (pipeline/pareto.hpp): the curve a firmware
 // engineer with a flash budget needs. JSON: a list of objects
 //   {"max_nodes": N, "nodes": N, "graph_nodes": n, "value": v, "solver": "bpi"|"nlp",
 //    "bpi_stochastic_value": w}
@@ -13,39 +13,37 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "core/progress.hpp"
+#include "core/stop.hpp"
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
-#include "solve/controller/pareto.hpp"
-#include "solve/progress.hpp"
-#include "solve/stop.hpp"
+#include "pipeline/pareto.hpp"
 
 namespace ipomdpc::driver {
 namespace {
 
 struct ParetoCommand {
-  std::string model_path;
-  LoadOptions load;
+  ModelFlags model;
   std::vector<int> budgets{1, 2, 4, 8, 16};
   bool no_nlp = false, json = false, progress = false, timing = false;
   double time_limit = -1;
   uint64_t seed = 1;
-  int restarts = 3;
+  int restarts = solve::kParetoNlpRestarts;
 };
 
 int Run(ParetoCommand& c) {
-  diag::Sink sink;
-  auto model = LoadModel(c.model_path, c.load, sink);
-  PrintDiagnostics(sink);
-  if (!model) return ReportError(model.error());
-  solve::StopControl::InstallSignalHandler();
+  int exit_code = kExitOk;
+  auto model = LoadForCommand(c.model, &exit_code);
+  if (!model) return exit_code;
+  core::StopControl::InstallSignalHandler();
   solve::SolverOptions so;
   so.seed = c.seed;
-  so.progress = c.progress || solve::Progress::StderrIsTerminal();
-  solve::controller::ParetoOptions po;
+  so.progress = c.progress || core::Progress::StderrIsTerminal();
+  pipeline::ParetoOptions po;
   po.use_nlp = !c.no_nlp;
   po.nlp_restarts = c.restarts;
   if (c.time_limit >= 0) po.time_limit_per_point = c.time_limit;
-  auto pts = solve::controller::ParetoFront(*model, c.budgets, so, po);
+  auto pts = pipeline::ParetoFront(*model, c.budgets, so, po);
   if (!pts) return ReportError(pts.error());
   if (c.json) {
     nlohmann::ordered_json j = nlohmann::ordered_json::array();
@@ -77,7 +75,7 @@ void AddParetoCommand(CLI::App& app) {
   auto c = std::make_shared<ParetoCommand>();
   CLI::App* cmd =
       app.add_subcommand("pareto", "Certified value against policy-graph node budget (BPI + controller NLP)");
-  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("model", c->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("--max-nodes", c->budgets, "Node budgets, comma-separated")
       ->delimiter(',')
       ->capture_default_str()
@@ -93,7 +91,7 @@ void AddParetoCommand(CLI::App& app) {
   cmd->add_flag("--json", c->json, "Print JSON: a list of {nodes, value, ...}");
   cmd->add_flag("--timing", c->timing,
                 "Also print wall-clock seconds per budget (output no longer deterministic)");
-  AddModelOptions(cmd, c->load);
+  AddModelFlags(cmd, c->model);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }
 

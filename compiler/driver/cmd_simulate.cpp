@@ -13,7 +13,7 @@
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
 #include "ir/model.hpp"
-#include "policy/evaluate.hpp"
+#include "core/evaluate.hpp"
 #include "policy/policy_file.hpp"
 #include "policy/simulate.hpp"
 
@@ -21,17 +21,16 @@ namespace ipomdpc::driver {
 namespace {
 
 struct SimulateCommand {
-  std::string model_path, policy_path;
-  LoadOptions load;
+  ModelFlags model;
+  std::string policy_path;
   policy::SimulateOptions sim;
   bool json = false;
 };
 
 int Run(SimulateCommand& c) {
-  diag::Sink sink;
-  auto model = LoadModel(c.model_path, c.load, sink);
-  PrintDiagnostics(sink);
-  if (!model) return ReportError(model.error());
+  int exit_code = kExitOk;
+  auto model = LoadForCommand(c.model, &exit_code);
+  if (!model) return exit_code;
   auto pol = policy::ReadPolicyFile(c.policy_path, *model);
   if (!pol) return ReportError(pol.error());
   auto res = pol->is_graph ? policy::Simulate(*model, pol->graph, c.sim)
@@ -39,10 +38,10 @@ int Run(SimulateCommand& c) {
   if (!res) return ReportError(res.error());
   std::optional<double> exact, exact_steps;
   if (pol->is_graph) {
-    if (auto ev = policy::Evaluate(*model, pol->graph)) exact = ev->value_at_start;
-    policy::EvaluateOptions fo;
+    if (auto ev = core::Evaluate(*model, pol->graph)) exact = ev->value_at_start;
+    core::EvaluateOptions fo;
     fo.horizon = c.sim.steps;
-    if (auto ev = policy::Evaluate(*model, pol->graph, fo)) exact_steps = ev->value_at_start;
+    if (auto ev = core::Evaluate(*model, pol->graph, fo)) exact_steps = ev->value_at_start;
   }
   if (c.json) {
     nlohmann::ordered_json j;
@@ -81,7 +80,7 @@ void AddSimulateCommand(CLI::App& app) {
   auto c = std::make_shared<SimulateCommand>();
   CLI::App* cmd =
       app.add_subcommand("simulate", "Monte Carlo return of a policy with a 95% confidence interval");
-  cmd->add_option("model", c->model_path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+  cmd->add_option("model", c->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("--policy", c->policy_path,
                   "Policy: .json (graph or alpha vectors), .alpha, or .pg (with its .alpha)")
       ->required()
@@ -96,7 +95,7 @@ void AddSimulateCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", c->json, "Print JSON");
-  AddModelOptions(cmd, c->load);
+  AddModelFlags(cmd, c->model);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }
 

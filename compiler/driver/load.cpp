@@ -1,77 +1,13 @@
 #include "driver/load.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <cstdio>
 
 #include "driver/commands.hpp"
-#include "parse/cassandra/parser.hpp"
-#include "sema/lower.hpp"
 
 namespace ipomdpc::driver {
 
-namespace {
-std::string LowerExtension(const std::string& path) {
-  auto slash = path.find_last_of('/');
-  auto dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-}  // namespace
-
-namespace {
-diag::Expected<ir::Model> LoadByExtension(const std::string& path, const LoadOptions& opts, diag::Sink& sink);
-}  // namespace
-
-diag::Expected<ir::Model> LoadModel(const std::string& path, const LoadOptions& opts, diag::Sink& sink) {
-  for (const std::string& w : opts.warning_flags) {
-    if (w == "error") sink.PromoteAllWarnings();
-    else if (w.rfind("error=", 0) == 0 && w.size() > 6) sink.PromoteWarning(w.substr(6));
-    else if (w.rfind("no-", 0) == 0 && w.size() > 3) sink.IgnoreWarning(w.substr(3));
-    else return diag::Error("-W" + w + ": expected -Werror, -Werror=NAME or -Wno-NAME");
-  }
-  auto model = LoadByExtension(path, opts, sink);
-  if (model && sink.has_errors())  // warnings made errors; they are in the sink already
-    return diag::Error("'" + path + "': warnings are treated as errors (-Werror)");
-  return model;
-}
-
-namespace {
-diag::Expected<ir::Model> LoadByExtension(const std::string& path, const LoadOptions& opts, diag::Sink& sink) {
-  const std::string ext = LowerExtension(path);
-  if (ext == "pomdp") {
-    parse::CassandraOptions c;
-    c.tolerance = opts.tolerance;
-    c.renormalize = opts.renormalize;
-    c.max_memory = opts.max_memory;
-    return parse::ParseCassandraFile(path, c, sink);
-  }
-  if (ext == "ipomdp") {  // the language: parse/ipomdp -> sema (checks, lowering)
-    sema::LowerOptions l;
-    for (const auto& [name, value] : opts.defines) l.defines.push_back({name, value});
-    l.max_memory = opts.max_memory;
-    auto model = sema::LoadIpomdpFile(path, l, sink);
-    if (!model) return model;
-    ir::ValidateOptions v;
-    v.tolerance = opts.tolerance;
-    v.renormalize_tolerance = opts.renormalize ? 1e-2 : 0.0;
-    diag::Sink vsink;
-    bool ok = ir::Validate(*model, v, vsink);
-    for (const auto& d : vsink.diagnostics())
-      if (d.severity != diag::Severity::kError) sink.Report(d);
-    for (const auto& d : vsink.diagnostics())
-      if (d.severity == diag::Severity::kError) return d;
-    if (!ok) return diag::Error("'" + path + "' failed validation");
-    return model;
-  }
-  return diag::Error("cannot read '" + path + "': unknown model format '." + ext +
-                     "' (expected .pomdp/.POMDP or .ipomdp)");
-}
-}  // namespace
-
-void AddModelOptions(CLI::App* cmd, LoadOptions& opts) {
+void AddModelFlags(CLI::App* cmd, ModelFlags& flags, bool policy_dump) {
+  pipeline::LoadOptions& opts = flags.load;
   cmd->add_option("--tolerance", opts.tolerance, "How far a probability row may be from summing to 1")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -97,6 +33,38 @@ void AddModelOptions(CLI::App* cmd, LoadOptions& opts) {
   cmd->add_option("-W", opts.warning_flags,
                   "-Werror: warnings are errors; -Werror=NAME: this one (e.g. unreachable-state); -Wno-NAME: silence it")
       ->type_name("FLAG");
+  std::vector<std::string> stages{"ast", "ir"};
+  if (policy_dump) stages.push_back("policy");
+  cmd->add_option("--dump", flags.dump,
+                  std::string("Print a stage's canonical text on stdout and stop after it (repeatable): ast (.ipomdp "
+                              "syntax tree), ir (the model)") +
+                      (policy_dump ? ", policy (the certified policy graph)" : ""))
+      ->type_name("STAGE")
+      ->check(CLI::IsMember(stages));
+}
+
+pipeline::Dumps DumpsOf(const ModelFlags& flags) {
+  pipeline::Dumps d;
+  for (const std::string& s : flags.dump)
+    d.stages.push_back(s == "ast" ? pipeline::Stage::kAst : s == "ir" ? pipeline::Stage::kIr : pipeline::Stage::kPolicy);
+  d.write = [](pipeline::Stage, const std::string& text) { std::fwrite(text.data(), 1, text.size(), stdout); };
+  return d;
+}
+
+std::optional<ir::Model> LoadForCommand(const ModelFlags& flags, int* exit_code) {
+  diag::Sink sink;
+  const pipeline::Dumps dumps = DumpsOf(flags);
+  auto model = pipeline::LoadModel(flags.path, flags.load, sink, dumps);
+  PrintDiagnostics(sink);
+  if (!model) {
+    *exit_code = ReportError(model.error());
+    return std::nullopt;
+  }
+  if (dumps.EndsAfter(pipeline::Stage::kIr)) {
+    *exit_code = kExitOk;
+    return std::nullopt;
+  }
+  return std::move(*model);
 }
 
 void PrintDiagnostics(const diag::Sink& sink) {

@@ -1,47 +1,49 @@
 #pragma once
-// Loading a model file for any subcommand: the front end is chosen by the extension, the model
-// is validated, and diagnostics are printed the one shared way. Typical use in a command:
+// What every command that reads a model shares: the flags that govern reading it (--tolerance,
+// --renormalize, -D, --max-memory, -W, --dump) and the one way a model is loaded and its
+// diagnostics reported. Typical use in a command:
 //
-//   LoadOptions load;
-//   AddModelOptions(cmd, load);                   // --tolerance, --renormalize, -D name=value
+//   ModelFlags model;
+//   cmd->add_option("model", model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
+//   AddModelFlags(cmd, model);
 //   cmd->callback([&] {
-//     diag::Sink sink;
-//     auto model = LoadModel(path, load, sink);
-//     PrintDiagnostics(sink);                     // warnings (and errors) to stderr
-//     if (!model) return SetExitCode(ReportError(model.error()));   // prints, returns 1
+//     int exit_code = kExitOk;
+//     auto m = LoadForCommand(model, &exit_code);   // warnings and the error printed
+//     if (!m) return SetExitCode(exit_code);         // an error, or --dump ended the run
 //     ...
 //   });
 
 #include <CLI/CLI.hpp>
-#include <cstdint>
+#include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
+#include "pipeline/load.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace ipomdpc::driver {
 
-struct LoadOptions {
-  double tolerance = 1e-5;   ///< probability rows must sum to 1 within this (pomdp-solve's 1e-5)
-  bool renormalize = false;  ///< rescale rows off by at most 1e-2, with a warning per row
-  /// `-D name=value` definitions for the .ipomdp language (ignored by .POMDP files).
-  std::vector<std::pair<std::string, std::string>> defines;
-  /// `-W` flags, as gcc's: "error" (every warning is an error), "error=NAME", "no-NAME".
-  std::vector<std::string> warning_flags;
-  /// --max-memory: a model whose declared sizes need more fails before allocating (0: 80% of RAM).
-  uint64_t max_memory = 0;
+struct ModelFlags {
+  std::string path;
+  pipeline::LoadOptions load;
+  std::vector<std::string> dump;  ///< --dump stages: "ast", "ir", "policy"
 };
 
-/// Reads, checks and validates a model. `.pomdp`/`.POMDP` (any case): Cassandra's format,
-/// streamed. `.ipomdp`: our language. Warnings go to `sink`; the first error comes back.
-diag::Expected<ir::Model> LoadModel(const std::string& path, const LoadOptions& opts, diag::Sink& sink);
+/// Adds --tolerance, --renormalize, -D name=value, --max-memory, -W and --dump (ast and ir; with
+/// `policy_dump` also policy, for the commands that certify a policy graph).
+void AddModelFlags(CLI::App* cmd, ModelFlags& flags, bool policy_dump = false);
 
-/// Adds --tolerance, --renormalize, -D name=value and -W flags to a subcommand.
-void AddModelOptions(CLI::App* cmd, LoadOptions& opts);
+/// The dump hook of --dump: each stage's text to stdout.
+pipeline::Dumps DumpsOf(const ModelFlags& flags);
 
-/// Prints every diagnostic in `sink` to stderr (diag::Render) and clears nothing.
+/// Loads the model (pipeline::LoadModel) with the diagnostics printed to stderr. Returns nullopt
+/// when the command ends here: on an error (`*exit_code` = kExitBadModel) or when --dump asked
+/// for nothing after the IR (`*exit_code` = kExitOk).
+std::optional<ir::Model> LoadForCommand(const ModelFlags& flags, int* exit_code);
+
+/// Prints every diagnostic in `sink` to stderr (diag::Render).
 void PrintDiagnostics(const diag::Sink& sink);
 /// Prints one error to stderr and returns kExitBadModel, for `return SetExitCode(...)`.
 int ReportError(const diag::Diagnostic& d);

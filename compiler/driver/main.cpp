@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "driver/commands.hpp"
-#include "driver/version.hpp"
+#include "pipeline/version.hpp"
 
 namespace ipomdpc::driver {
 namespace {
@@ -18,7 +18,7 @@ int ExitCode() { return exit_code; }
 int main(int argc, char** argv) {
   using namespace ipomdpc::driver;
   CLI::App app{"ipomdpc: an offline I-POMDP policy compiler", "ipomdpc"};
-  app.set_version_flag("--version", std::string("ipomdpc ") + kVersion);
+  app.set_version_flag("--version", std::string("ipomdpc ") + ipomdpc::pipeline::kVersion);
   app.require_subcommand(1);
   // One line per subcommand (declared in commands.hpp, defined in cmd_*.cpp).
   AddCheckCommand(app);

@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "cli_test_run.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
@@ -24,9 +24,9 @@ namespace fs = std::filesystem;
 const std::string kPomdp = std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/";
 constexpr double kTigerUpper = 19.3721;  // SARSOP's upper bound at precision 1e-3
 
-using ipomdpc::testing::CliRun;
-using ipomdpc::testing::Ipomdpc;
-using ipomdpc::testing::Slurp;
+using ipomdpc::support::CliRun;
+using ipomdpc::support::Ipomdpc;
+using ipomdpc::support::ReadFile;
 
 nlohmann::json SolveJson(const std::string& model, const std::string& extra = "") {
   CliRun r = Ipomdpc("solve " + kPomdp + model + " --solver incprune --lp dense --json -q " + extra);
@@ -121,7 +121,7 @@ TEST(MergeTolerance, CompileMergesTooAndSaysWhatItLost) {
                      out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("--merge-tolerance 1000: 5 -> 1 nodes"), std::string::npos) << r.err;
-  auto j = nlohmann::json::parse(Slurp(out));
+  auto j = nlohmann::json::parse(ReadFile(out));
   fs::remove(out);
   EXPECT_EQ(j["nodes"].size(), 1u);
   EXPECT_NEAR(j["certified_value"].get<double>(), -20.0, 1e-9);
@@ -136,7 +136,7 @@ TEST(Compile, MaxNodesBoundsTheControllerSolversGraph) {
         Ipomdpc("compile " + kPomdp + "tiger.95.POMDP --solver bpi --quiet --format json --max-nodes " +
                 std::to_string(n) + " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
-    auto j = nlohmann::json::parse(Slurp(out));
+    auto j = nlohmann::json::parse(ReadFile(out));
     EXPECT_LE(j["nodes"].size(), static_cast<size_t>(n));
     EXPECT_LE(j["certified_value"].get<double>(), kTigerUpper);
     // 8 nodes hold the 5-node optimal policy; bounded policy iteration finds it.

@@ -9,7 +9,7 @@ add_library(ipomdpc_emit STATIC
   trace_emitter.cpp
 )
 target_link_libraries(ipomdpc_emit
-  PUBLIC ipomdpc_ir ipomdpc_solve_core
+  PUBLIC ipomdpc_ir ipomdpc_core ipomdpc_policy
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json ipomdpc_warnings)
 # The canonical Cassandra .POMDP writer (model -> text), small and separate from the policy emitters.
 add_library(ipomdpc_emit_pomdp STATIC pomdp_writer.cpp)
@@ -23,7 +23,7 @@ endif()
 # Writers for solved value functions: pomdp-solve's .alpha/.pg and JSON (ipomdpc solve -o).
 add_library(ipomdpc_emit_alpha STATIC alpha_writer.cpp)
 target_link_libraries(ipomdpc_emit_alpha
-  PUBLIC ipomdpc_ir ipomdpc_solve_core nlohmann_json::nlohmann_json PRIVATE ipomdpc_warnings)
+  PUBLIC ipomdpc_ir ipomdpc_core nlohmann_json::nlohmann_json PRIVATE ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(emit_alpha_test SOURCES alpha_writer_test.cpp LIBS ipomdpc_emit_alpha)
 endif()

@@ -14,7 +14,7 @@ nlohmann::ordered_json Number(double v) {
 }
 }  // namespace
 
-std::string WriteAlpha(const solve::ValueFunction& vf, const ir::Model& m) {
+std::string WriteAlpha(const core::ValueFunction& vf, const ir::Model& m) {
   std::string out;
   for (const auto& v : vf.vectors) {
     out += std::to_string(v.action) + "\n";
@@ -27,7 +27,7 @@ std::string WriteAlpha(const solve::ValueFunction& vf, const ir::Model& m) {
   return out;
 }
 
-std::string WritePolicyGraph(const solve::ValueFunction& vf) {
+std::string WritePolicyGraph(const core::ValueFunction& vf) {
   std::string out;
   for (size_t i = 0; i < vf.vectors.size(); ++i) {
     const auto& v = vf.vectors[i];
@@ -38,7 +38,7 @@ std::string WritePolicyGraph(const solve::ValueFunction& vf) {
   return out;
 }
 
-int ReachableFromStart(const solve::ValueFunction& vf, const ir::Model& m) {
+int ReachableFromStart(const core::ValueFunction& vf, const ir::Model& m) {
   int start = vf.BestAt(m.start);
   if (start < 0) return 0;
   std::vector<char> seen(vf.vectors.size(), 0);
@@ -58,7 +58,7 @@ int ReachableFromStart(const solve::ValueFunction& vf, const ir::Model& m) {
   return count;
 }
 
-nlohmann::ordered_json SolveSummaryJson(const solve::SolveResult& r, const ir::Model& m,
+nlohmann::ordered_json SolveSummaryJson(const core::SolveResult& r, const ir::Model& m,
                                         bool include_timing) {
   const auto& st = r.stats;
   const auto& vf = r.value_function;
@@ -91,7 +91,7 @@ nlohmann::ordered_json SolveSummaryJson(const solve::SolveResult& r, const ir::M
   return j;
 }
 
-std::string WriteValueFunctionJson(const solve::SolveResult& r, const ir::Model& m) {
+std::string WriteValueFunctionJson(const core::SolveResult& r, const ir::Model& m) {
   nlohmann::ordered_json j = SolveSummaryJson(r, m, false);
   nlohmann::ordered_json vecs = nlohmann::ordered_json::array();
   for (const auto& v : r.value_function.vectors) {

@@ -12,26 +12,26 @@
 #include <string>
 
 #include "ir/model.hpp"
-#include "solve/value_function.hpp"
+#include "core/value_function.hpp"
 
 namespace ipomdpc::emit {
 
-std::string WriteAlpha(const solve::ValueFunction& vf, const ir::Model& m);
-std::string WritePolicyGraph(const solve::ValueFunction& vf);
+std::string WriteAlpha(const core::ValueFunction& vf, const ir::Model& m);
+std::string WritePolicyGraph(const core::ValueFunction& vf);
 
 /// Number of nodes reachable from the best node at the start belief along successors (the
 /// whole graph is `vf.vectors.size()`). 0 when the value function is empty.
-int ReachableFromStart(const solve::ValueFunction& vf, const ir::Model& m);
+int ReachableFromStart(const core::ValueFunction& vf, const ir::Model& m);
 
 /// The solve summary (`ipomdpc solve --json`): solver, value_at_start, alpha_vectors,
 /// policy_graph_nodes, policy_graph_reachable, iterations, converged, bellman_residual,
 /// seconds, and the settings. `include_timing` false drops `seconds` so the text is
 /// deterministic.
-nlohmann::ordered_json SolveSummaryJson(const solve::SolveResult& r, const ir::Model& m,
+nlohmann::ordered_json SolveSummaryJson(const core::SolveResult& r, const ir::Model& m,
                                         bool include_timing);
 
 /// The whole value function: the summary (without timing) plus every vector with its action,
 /// values and successors. Deterministic.
-std::string WriteValueFunctionJson(const solve::SolveResult& r, const ir::Model& m);
+std::string WriteValueFunctionJson(const core::SolveResult& r, const ir::Model& m);
 
 }  // namespace ipomdpc::emit

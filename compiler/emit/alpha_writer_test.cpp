@@ -21,11 +21,11 @@ ir::Model TwoStateModel() {
   return m;
 }
 
-solve::SolveResult Graph() {
-  solve::SolveResult r;
+core::SolveResult Graph() {
+  core::SolveResult r;
   auto& vf = r.value_function;
   vf.closed = true;
-  solve::AlphaVector v0, v1, v2;
+  core::AlphaVector v0, v1, v2;
   v0.values = Eigen::Vector2d(1.5, -2);
   v0.action = 0;
   v0.successor = {1, -1};

@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "ir/model.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/value_function.hpp"
+#include "core/policy_graph.hpp"
+#include "core/value_function.hpp"
 
 namespace ipomdpc::emit {
 
@@ -36,9 +36,9 @@ struct EmitOptions {
 
 struct Artifact {
   const ir::Model* model = nullptr;
-  const policy::PolicyGraph* graph = nullptr;
+  const core::PolicyGraph* graph = nullptr;
   /// The value function (alpha vectors) for --runtime belief; may be null for the graph runtime.
-  const solve::ValueFunction* value_function = nullptr;
+  const core::ValueFunction* value_function = nullptr;
   std::optional<double> certified_value;  ///< exact evaluation of the graph at b0
   /// Set when certified_value is a finite-horizon value (over this many steps), not discounted.
   std::optional<int> certified_horizon;

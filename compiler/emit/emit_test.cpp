@@ -119,7 +119,7 @@ TEST(TableLayout, AutoPacksOnlyWhenSmaller) {
 // Tiger-shaped fixture: 2 states, 3 actions, 2 observations, a 3-node graph.
 struct Fixture {
   ir::Model m;
-  policy::PolicyGraph g;
+  core::PolicyGraph g;
   Fixture() {
     m.name = "tiger.95";
     m.format = "pomdp";

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "emit/header_emitter.hpp"
+#include "policy/graph_json.hpp"
 #include "emit/names.hpp"
 #include "emit/table_layout.hpp"
 
@@ -72,30 +73,7 @@ diag::Expected<std::string> EmitJson(const Artifact& a) {
   const auto& g = *a.graph;
   // Schema "ipomdpc-policy-graph" version 1 (policy/graph_json.hpp), plus the keys a generated
   // header stamps (input_hash, solver, certified_value, safe_action), which readers ignore.
-  nlohmann::ordered_json j;
-  j["format"] = "ipomdpc-policy-graph";
-  j["version"] = 1;
-  j["generator"] = "ipomdpc " + a.options.compiler_version;
-  j["model"] = m.name;
-  j["model_hash"] = ir::ModelHash(m);
-  j["discount"] = m.discount;
-  j["states"] = m.states;
-  j["actions"] = m.actions;
-  j["observations"] = m.observations;
-  j["start"] = g.start;
-  auto& nodes = j["nodes"] = nlohmann::ordered_json::array();
-  for (int n = 0; n < g.num_nodes(); ++n) {
-    nlohmann::ordered_json node;
-    node["action"] = g.action[static_cast<size_t>(n)];
-    std::vector<int> next;
-    for (int z = 0; z < g.num_observations; ++z) next.push_back(g.Next(n, z));
-    node["next"] = next;
-    if (static_cast<int>(g.values.size()) == g.num_nodes()) {
-      const auto& v = g.values[static_cast<size_t>(n)];
-      node["value"] = std::vector<double>(v.data(), v.data() + v.size());
-    }
-    nodes.push_back(node);
-  }
+  nlohmann::ordered_json j = policy::PolicyGraphJson(m, g, "ipomdpc " + a.options.compiler_version);
   j["input_hash"] = InputHash(a);
   j["solver"] = a.options.solver;
   if (a.certified_value) j["certified_value"] = *a.certified_value;

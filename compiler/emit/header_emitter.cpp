@@ -43,7 +43,7 @@ std::string FloatLiteral(double v) {
 
 struct Context {
   const ir::Model& m;
-  const policy::PolicyGraph& g;
+  const core::PolicyGraph& g;
   const EmitOptions& o;
   bool cpp;
   std::string ns = {};      // C++ namespace
@@ -312,7 +312,7 @@ std::string CFunctions(const Context& c) {
 }
 
 // --runtime belief: alpha vectors, start belief and sparse T/O for ipomdp::belief_runtime.
-diag::Expected<std::string> BeliefBlock(const Context& c, const solve::ValueFunction* vf) {
+diag::Expected<std::string> BeliefBlock(const Context& c, const core::ValueFunction* vf) {
   const ir::Model& m = c.m;
   std::vector<std::pair<int, const Eigen::VectorXd*>> vectors;
   if (vf && !vf->vectors.empty()) {
@@ -421,7 +421,7 @@ diag::Expected<std::string> BeliefBlock(const Context& c, const solve::ValueFunc
 diag::Expected<std::string> Emit(const Artifact& a, bool cpp) {
   if (!a.model || !a.graph) return diag::Error("emit: no model or policy graph");
   const ir::Model& m = *a.model;
-  const policy::PolicyGraph& g = *a.graph;
+  const core::PolicyGraph& g = *a.graph;
   if (g.num_nodes() == 0) return diag::Error("emit: the policy graph is empty");
   if (g.num_observations != m.num_observations())
     return diag::Error("emit: the policy graph's observation count differs from the model's");

@@ -78,7 +78,7 @@ double InformationBoundBytes(int nodes, int observations) {
   return static_cast<double>(nodes) * observations * b / 8.0;
 }
 
-GraphTables LayOutGraph(const policy::PolicyGraph& g, int num_actions, Layout layout) {
+GraphTables LayOutGraph(const core::PolicyGraph& g, int num_actions, Layout layout) {
   GraphTables t;
   std::vector<uint64_t> next(g.next.begin(), g.next.end()), action(g.action.begin(), g.action.end());
   const unsigned nb = BitsFor(static_cast<uint64_t>(g.num_nodes()));

@@ -57,6 +57,6 @@ struct GraphTables {
     return !next.packed ? "aligned" : next.byte_rows ? "packed rows" : "packed";
   }
 };
-GraphTables LayOutGraph(const policy::PolicyGraph& g, int num_actions, Layout layout);
+GraphTables LayOutGraph(const core::PolicyGraph& g, int num_actions, Layout layout);
 
 }  // namespace ipomdpc::emit

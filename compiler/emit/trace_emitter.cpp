@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <random>
+
+#include "core/sample.hpp"
 
 namespace ipomdpc::emit {
 namespace {
@@ -10,34 +13,16 @@ namespace {
 // Uniform in [0, 1) from the standardized mt19937_64 sequence (same on every platform).
 double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-// Samples a column of row `r` of a row-major sparse matrix; -1 when the row is empty.
-int SampleRow(const ir::SparseMatrix& M, int r, std::mt19937_64& rng) {
-  double u = Uniform(rng), acc = 0;
-  int last = -1;
-  for (ir::SparseMatrix::InnerIterator it(M, r); it; ++it) {
-    if (it.value() <= 0) continue;
-    acc += it.value();
-    last = static_cast<int>(it.col());
-    if (u < acc) return last;
-  }
-  return last;
-}
+// A column of row `r` of T[a] or O[a]; -1 when the row is empty.
+int SampleRow(const ir::SparseMatrix& M, int r, std::mt19937_64& rng) { return core::SampleRow(M, r, Uniform(rng)); }
 
 int SampleStart(const Eigen::VectorXd& b, std::mt19937_64& rng) {
-  double u = Uniform(rng), acc = 0;
-  int last = 0;
-  for (int s = 0; s < b.size(); ++s) {
-    if (b[s] <= 0) continue;
-    acc += b[s];
-    last = s;
-    if (u < acc) return s;
-  }
-  return last;
+  return std::max(0, core::SampleVector(b, Uniform(rng)));
 }
 
 }  // namespace
 
-diag::Expected<std::string> EmitTrace(const ir::Model& m, const policy::PolicyGraph& g, const TraceOptions& opts) {
+diag::Expected<std::string> EmitTrace(const ir::Model& m, const core::PolicyGraph& g, const TraceOptions& opts) {
   if (g.num_nodes() == 0 || g.num_observations != m.num_observations()) return diag::Error("trace: graph does not fit the model");
   std::mt19937_64 rng(opts.seed);
   std::string out = fmt::format("# ipomdpc trace: model '{}', {} episodes x {} steps, seed {}, {} observations\n", m.name,

@@ -17,7 +17,7 @@
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/policy_graph.hpp"
+#include "core/policy_graph.hpp"
 
 namespace ipomdpc::emit {
 
@@ -29,6 +29,6 @@ struct TraceOptions {
   int safe_action = 0;
 };
 
-diag::Expected<std::string> EmitTrace(const ir::Model& m, const policy::PolicyGraph& g, const TraceOptions& opts);
+diag::Expected<std::string> EmitTrace(const ir::Model& m, const core::PolicyGraph& g, const TraceOptions& opts);
 
 }  // namespace ipomdpc::emit

@@ -1,4 +1,4 @@
-add_library(ipomdpc_ir STATIC model.cpp)
+add_library(ipomdpc_ir STATIC model.cpp dump.cpp)
 target_link_libraries(ipomdpc_ir PUBLIC ipomdpc_diag Eigen3::Eigen PRIVATE OpenSSL::Crypto ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(ir_test SOURCES model_test.cpp LIBS ipomdpc_ir)

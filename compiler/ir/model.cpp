@@ -140,6 +140,23 @@ bool Validate(Model& m, const ValidateOptions& opts, diag::Sink& sink, const Loc
   return CheckRow(m, m.start.data(), S, {RowRef::kStart, -1, -1}, opts, sink, locate) && ok;
 }
 
+std::optional<diag::Diagnostic> FirstValidationError(Model& m, const ValidateOptions& opts, diag::Sink& sink,
+                                                     const LocateFn& locate) {
+  diag::Sink local;
+  const bool ok = Validate(m, opts, local, locate);
+  const diag::Diagnostic* first_error = nullptr;
+  for (const auto& d : local.diagnostics()) {
+    if (d.severity == diag::Severity::kError) {
+      if (!first_error) first_error = &d;
+    } else {
+      sink.Report(d);
+    }
+  }
+  if (first_error) return *first_error;
+  if (!ok) return diag::Error("the model is not valid");
+  return std::nullopt;
+}
+
 std::string Sha256Hex(std::string_view bytes) {
   unsigned char md[EVP_MAX_MD_SIZE];
   unsigned int len = 0;

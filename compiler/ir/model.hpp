@@ -88,6 +88,11 @@ using LocateFn = std::function<diag::Location(const RowRef&)>;
 /// 0.97"); returns false when there was an error.
 bool Validate(Model& m, const ValidateOptions& opts, diag::Sink& sink, const LocateFn& locate = {});
 
+/// Validate as a front end reports it: warnings (renormalized rows) go to `sink`, the first error
+/// comes back (nullopt when the model is valid).
+std::optional<diag::Diagnostic> FirstValidationError(Model& m, const ValidateOptions& opts, diag::Sink& sink,
+                                                     const LocateFn& locate = {});
+
 /// SHA-256 of the model's canonical form (names, sizes, discount, values, every nonzero in
 /// row-major order with exact doubles, start belief, horizon), as 64 lowercase hex digits.
 /// Two models have the same hash exactly when they are the same IR.

@@ -6,22 +6,19 @@ namespace ipomdpc::policy {
 
 namespace {
 
-void SetExactValues(PolicyGraph& g, const Evaluation& ev) {
+void SetExactValues(core::PolicyGraph& g, const core::Evaluation& ev) {
   g.values.resize(g.num_nodes());
   for (int i = 0; i < g.num_nodes(); ++i) g.values[i] = ev.V.row(i).transpose();
 }
 
-}  // namespace
-
-diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction& vf,
-                                  const CertifyOptions& opts) {
-  Certified out;
-  auto extracted = Extract(m, vf, &out.extract, opts.eval);
+// Minimize (and merge), evaluate exactly, and say what happened.
+diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<core::PolicyGraph> extracted,
+                                           Certified out, const CertifyOptions& opts) {
   if (!extracted) return extracted.take_error();
   if (!out.extract.message.empty()) out.notes += "ipomdpc: note: " + out.extract.message + "\n";
   out.extracted_nodes = extracted->num_nodes();
 
-  PolicyGraph exact = Minimize(*extracted);
+  core::PolicyGraph exact = Minimize(*extracted);
   out.minimized_nodes = exact.num_nodes();
   if (!opts.merge_tolerance) {
     out.graph = std::move(exact);
@@ -29,7 +26,7 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
     MinimizeOptions mo;
     mo.merge_tolerance = *opts.merge_tolerance;
     out.graph = Minimize(*extracted, mo);
-    auto before = Evaluate(m, exact, opts.eval);
+    auto before = core::Evaluate(m, exact, opts.eval);
     if (before) {
       out.value_before_merge = before->value_at_start;
     } else {
@@ -38,9 +35,9 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
     }
   }
 
-  EvaluateOptions eo = opts.eval;
+  core::EvaluateOptions eo = opts.eval;
   eo.bound_when_cut = true;
-  auto ev = Evaluate(m, out.graph, eo);
+  auto ev = core::Evaluate(m, out.graph, eo);
   auto sense = [&](double v) { return ir::FormatDouble(m.values == ir::Values::kCost ? -v : v); };
   if (ev && ev->error_bound > 0) {
     // Cut: no certified value, but bounds on it (the values handed on are the extraction's).
@@ -48,7 +45,7 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
     out.value_bounds = {lo, hi};
     const bool cost = m.values == ir::Values::kCost;
     out.notes += std::string("ipomdpc: warning: the policy graph's exact evaluation was cut by ") +
-                 (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                 (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
                  "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
                  ", " + sense(cost ? lo : hi) + "]\n";
   } else if (!ev && !opts.merge_tolerance && out.extract.value_bounds) {
@@ -57,7 +54,7 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
     const bool cost = m.values == ir::Values::kCost;
     const double lo = out.value_bounds->first, hi = out.value_bounds->second;
     out.notes += std::string("ipomdpc: warning: the policy graph's exact evaluation was cut by ") +
-                 (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                 (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
                  "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
                  ", " + sense(cost ? lo : hi) + "] (from the extracted graph's evaluation)\n";
   } else if (ev) {
@@ -77,6 +74,21 @@ diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction
                  sense(*out.certified_value) + " (lost " + ir::FormatDouble(*out.value_lost) + ")\n";
   }
   return out;
+}
+
+}  // namespace
+
+diag::Expected<Certified> Certify(const ir::Model& m, const core::ValueFunction& vf, const CertifyOptions& opts) {
+  Certified out;
+  auto extracted = Extract(m, vf, &out.extract, opts.eval);
+  return CertifyExtracted(m, std::move(extracted), std::move(out), opts);
+}
+
+diag::Expected<Certified> Certify(const ir::Model& m, const core::SolveResult& solved, const CertifyOptions& opts) {
+  if (!solved.graph) return Certify(m, solved.value_function, opts);
+  Certified out;
+  auto extracted = Extract(m, *solved.graph, &out.extract, opts.eval);
+  return CertifyExtracted(m, std::move(extracted), std::move(out), opts);
 }
 
 }  // namespace ipomdpc::policy

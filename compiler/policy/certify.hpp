@@ -1,6 +1,8 @@
 #pragma once
-// The policy stage in one call, as `ipomdpc solve` and `ipomdpc compile` run it:
-//   value function -> Extract -> Minimize (optionally merging within a tolerance) -> Evaluate.
+// The policy stage in one call, as the pipeline (pipeline/pipeline.hpp) runs it for `ipomdpc
+// solve`, `compile` and `pareto`:
+//   value function (or a solver's graph) -> Extract -> Minimize (optionally merging within a
+//   tolerance) -> Evaluate.
 // The graph handed on is the minimized one, its values its exact values; its certified value is
 // the exact value at the start belief. With a merge tolerance the exact minimized graph is
 // evaluated too, so the value lost by merging is the difference of two exact evaluations.
@@ -9,12 +11,12 @@
 #include <string>
 #include <utility>
 
+#include "core/evaluate.hpp"
+#include "core/policy_graph.hpp"
+#include "core/value_function.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/evaluate.hpp"
 #include "policy/extract.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/value_function.hpp"
 
 namespace ipomdpc::policy {
 
@@ -23,11 +25,11 @@ struct CertifyOptions {
   /// see MinimizeOptions. Unset: exact minimization only.
   std::optional<double> merge_tolerance;
   /// Horizon and time budget of every evaluation (EvaluateOptions).
-  EvaluateOptions eval;
+  core::EvaluateOptions eval;
 };
 
 struct Certified {
-  PolicyGraph graph;        ///< minimized (and merged); values = exact values when evaluated
+  core::PolicyGraph graph;        ///< minimized (and merged); values = exact values when evaluated
   ExtractReport extract;    ///< extraction's report (closed, lost value, ...)
   int extracted_nodes = 0;  ///< reachable nodes of the extracted graph
   int minimized_nodes = 0;  ///< nodes after exact (Hopcroft) minimization, before merging
@@ -47,7 +49,12 @@ struct Certified {
 
 /// Errors only when extraction fails (empty or malformed value function); evaluation failures
 /// leave certified_value unset and say why in `notes`.
-diag::Expected<Certified> Certify(const ir::Model& m, const solve::ValueFunction& vf,
+diag::Expected<Certified> Certify(const ir::Model& m, const core::ValueFunction& vf,
+                                  const CertifyOptions& opts = {});
+
+/// A solver's result: its own graph when it has one (the controller solvers), else its value
+/// function.
+diag::Expected<Certified> Certify(const ir::Model& m, const core::SolveResult& solved,
                                   const CertifyOptions& opts = {});
 
 }  // namespace ipomdpc::policy

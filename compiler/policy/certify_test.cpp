@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "policy/test_models.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::policy {
 namespace {
@@ -11,17 +11,17 @@ namespace {
 // right, 3 open-right, 4 open-left, 5 a copy of 0 that open-left returns to. As a closed value
 // function: vectors = the graph's exact values, successors = its edges. Oracle: pomdp-solve's
 // converged V(b0) = 19.371368 (shared/benchmarks README).
-solve::ValueFunction RedundantTigerValueFunction(const ir::Model& m) {
-  PolicyGraph g;
+core::ValueFunction RedundantTigerValueFunction(const ir::Model& m) {
+  core::PolicyGraph g;
   g.num_observations = 2;
   g.action = {0, 0, 0, 2, 1, 0};
   g.next = {1, 2, /*1*/ 3, 0, /*2*/ 0, 4, /*3*/ 0, 0, /*4*/ 5, 5, /*5*/ 1, 2};
-  auto ev = Evaluate(m, g);
+  auto ev = core::Evaluate(m, g);
   EXPECT_TRUE(ev.ok());
-  solve::ValueFunction vf;
+  core::ValueFunction vf;
   vf.closed = true;
   for (int n = 0; n < g.num_nodes(); ++n) {
-    solve::AlphaVector av;
+    core::AlphaVector av;
     av.values = ev->V.row(n).transpose();
     av.action = g.action[n];
     av.successor = {g.Next(n, 0), g.Next(n, 1)};
@@ -31,7 +31,7 @@ solve::ValueFunction RedundantTigerValueFunction(const ir::Model& m) {
 }
 
 TEST(Certify, MinimizesARedundantTigerGraphToFiveNodesWithPomdpSolvesValue) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto c = Certify(m, RedundantTigerValueFunction(m));
   ASSERT_TRUE(c.ok()) << c.error().message;
   EXPECT_EQ(c->extracted_nodes, 6);  // all reachable; 5 behaves as 0
@@ -47,7 +47,7 @@ TEST(Certify, MinimizesARedundantTigerGraphToFiveNodesWithPomdpSolvesValue) {
 // value but bounds that bracket it (the uncut Certify's value, 19.371368), and a warning naming
 // them.
 TEST(Certify, CutEvaluationGivesBoundsInsteadOfAValue) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto full = Certify(m, RedundantTigerValueFunction(m));
   ASSERT_TRUE(full.ok() && full->certified_value);
   CertifyOptions o;
@@ -72,7 +72,7 @@ TEST(Certify, CutEvaluationGivesBoundsInsteadOfAValue) {
 }
 
 TEST(Certify, MergeToleranceReportsTheExactLoss) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto vf = RedundantTigerValueFunction(m);
   CertifyOptions o;
   o.merge_tolerance = 0.0;

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
+#include <optional>
 
-#include "policy/belief_update.hpp"
-#include "policy/evaluate.hpp"
+#include "core/belief_update.hpp"
+#include "core/evaluate.hpp"
 #include "policy/minimize.hpp"
 
 namespace ipomdpc::policy {
@@ -13,7 +15,7 @@ namespace ipomdpc::policy {
 namespace {
 
 // One-step backup of node i's vector through its successors' vectors (max-norm residual).
-double BackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
+double BackupResidual(const ir::Model& m, const core::PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
                       int i) {
   const int S = m.num_states();
   const int a = g.action[i];
@@ -34,109 +36,112 @@ std::string Fmt(double v) {
   return buf;
 }
 
-}  // namespace
+std::optional<diag::Diagnostic> CheckVector(const ir::Model& m, const Eigen::VectorXd& values, int action) {
+  if (values.size() != m.num_states()) return diag::Error("alpha vector size does not match the model's states");
+  if (action < 0 || action >= m.num_actions()) return diag::Error("alpha vector action out of range");
+  return std::nullopt;
+}
 
-diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFunction& vf, ExtractReport* report,
-                                    const EvaluateOptions& eval) {
-  ExtractReport local;
-  ExtractReport& rep = report ? *report : local;
-  rep = ExtractReport{};
+// Whether the solver's successor indices are a graph: closed, one per observation, in range.
+bool HasSuccessorGraph(const ir::Model& m, const core::ValueFunction& vf) {
+  if (!vf.closed) return false;
+  const int K = static_cast<int>(vf.vectors.size());
+  for (const auto& v : vf.vectors) {
+    if (v.successor.size() != static_cast<size_t>(m.num_observations())) return false;
+    for (int j : v.successor)
+      if (j >= K) return false;
+  }
+  return true;
+}
+
+// The solver's own graph (a closed value function): node i is vector i. A successor the solver
+// left open (-1) leads to the start; `missing` counts those for observations that can occur.
+core::PolicyGraph GraphFromSuccessors(const ir::Model& m, const core::ValueFunction& vf, int start, int* missing) {
   const auto& vs = vf.vectors;
-  const int K = static_cast<int>(vs.size());
-  const int S = m.num_states(), Z = m.num_observations(), A = m.num_actions();
-  if (K == 0) return diag::Error("cannot extract a policy graph from an empty value function");
-  for (const auto& v : vs) {
-    if (v.values.size() != S) return diag::Error("alpha vector size does not match the model's states");
-    if (v.action < 0 || v.action >= A) return diag::Error("alpha vector action out of range");
-  }
-  const int start_vec = vf.BestAt(m.start);
-  rep.solver_value = vs[start_vec].values.dot(m.start);
-
-  bool use_successors = vf.closed;
-  if (use_successors)
-    for (const auto& v : vs) {
-      if (v.successor.size() != static_cast<size_t>(Z)) use_successors = false;
-      for (int j : v.successor)
-        if (j >= K) use_successors = false;
-    }
-
-  PolicyGraph g;
+  const int K = static_cast<int>(vs.size()), S = m.num_states(), Z = m.num_observations();
+  core::PolicyGraph g;
   g.num_observations = Z;
-  std::vector<Eigen::VectorXd> alpha;  // per node
-  int missing = 0;                     // successors the solver left open for a possible observation
-  if (use_successors) {
-    rep.from_successors = true;
-    g.action.resize(K);
-    g.next.resize(static_cast<size_t>(K) * Z);
-    for (int i = 0; i < K; ++i) {
-      g.action[i] = vs[i].action;
-      alpha.push_back(vs[i].values);
-      for (int z = 0; z < Z; ++z) {
-        int j = vs[i].successor[z];
-        if (j < 0) {
-          // Impossible observations only matter if some state can produce them after this action.
-          bool possible = false;
-          for (int s = 0; s < S && !possible; ++s)
-            for (ir::SparseMatrix::InnerIterator o(m.O[vs[i].action], s); o; ++o)
-              if (o.col() == z && o.value() > 0) possible = true;
-          if (possible) ++missing;
-          j = start_vec;
-        }
-        g.next[static_cast<size_t>(i) * Z + z] = j;
+  g.action.resize(K);
+  g.next.resize(static_cast<size_t>(K) * Z);
+  for (int i = 0; i < K; ++i) {
+    g.action[i] = vs[i].action;
+    g.values.push_back(vs[i].values);
+    for (int z = 0; z < Z; ++z) {
+      int j = vs[i].successor[z];
+      if (j < 0) {
+        // Impossible observations only matter if some state can produce them after this action.
+        bool possible = false;
+        for (int s = 0; s < S && !possible; ++s)
+          for (ir::SparseMatrix::InnerIterator o(m.O[vs[i].action], s); o; ++o)
+            if (o.col() == z && o.value() > 0) possible = true;
+        if (possible) ++*missing;
+        j = start;
       }
-    }
-    g.start = start_vec;
-  } else {
-    // Belief method: a node per vector reached; successors are the vectors best at the updated
-    // beliefs, from the belief at which the node was first reached (breadth-first from b0).
-    std::vector<int> node_of(K, -1);
-    std::deque<std::pair<int, Eigen::VectorXd>> queue;  // (node, belief)
-    auto add = [&](int vec, const Eigen::VectorXd& b) {
-      node_of[vec] = g.num_nodes();
-      g.action.push_back(vs[vec].action);
-      g.next.resize(g.next.size() + Z, -1);
-      alpha.push_back(vs[vec].values);
-      queue.emplace_back(node_of[vec], b);
-    };
-    add(start_vec, m.start);
-    g.start = 0;
-    while (!queue.empty()) {
-      auto [node, b] = std::move(queue.front());
-      queue.pop_front();
-      const int a = g.action[node];
-      Eigen::VectorXd pred = Predict(m, b, a);
-      for (int z = 0; z < Z; ++z) {
-        Eigen::VectorXd nb;
-        double p = Update(m, pred, a, z, &nb);
-        int target = 0;
-        if (p > 0) {
-          int j = vf.BestAt(nb);
-          if (node_of[j] < 0) {
-            add(j, nb);
-          }
-          target = node_of[j];
-        }
-        g.next[static_cast<size_t>(node) * Z + z] = target;
-      }
+      g.next[static_cast<size_t>(i) * Z + z] = j;
     }
   }
-  g.values = alpha;
+  g.start = start;
+  return g;
+}
+
+// The belief method: a node per vector reached; successors are the vectors best at the updated
+// beliefs, from the belief at which the node was first reached (breadth-first from b0).
+core::PolicyGraph GraphFromBeliefs(const ir::Model& m, const core::ValueFunction& vf, int start) {
+  const auto& vs = vf.vectors;
+  const int Z = m.num_observations();
+  core::PolicyGraph g;
+  g.num_observations = Z;
+  std::vector<int> node_of(vs.size(), -1);
+  std::deque<std::pair<int, Eigen::VectorXd>> queue;  // (node, belief)
+  auto add = [&](int vec, const Eigen::VectorXd& b) {
+    node_of[vec] = g.num_nodes();
+    g.action.push_back(vs[vec].action);
+    g.next.resize(g.next.size() + Z, -1);
+    g.values.push_back(vs[vec].values);
+    queue.emplace_back(node_of[vec], b);
+  };
+  add(start, m.start);
+  g.start = 0;
+  while (!queue.empty()) {
+    auto [node, b] = std::move(queue.front());
+    queue.pop_front();
+    const int a = g.action[node];
+    Eigen::VectorXd pred = core::Predict(m, b, a);
+    for (int z = 0; z < Z; ++z) {
+      Eigen::VectorXd nb;
+      double p = core::Update(m, pred, a, z, &nb);
+      int target = 0;
+      if (p > 0) {
+        int j = vf.BestAt(nb);
+        if (node_of[j] < 0) add(j, nb);
+        target = node_of[j];
+      }
+      g.next[static_cast<size_t>(node) * Z + z] = target;
+    }
+  }
+  return g;
+}
+
+// The common end: unreachable nodes removed, the backup residual (closedness), the exact
+// evaluation (whose values replace the vectors) and the report's message. `scale` is the start
+// vector's largest |value| (at least 1).
+core::PolicyGraph Finish(const ir::Model& m, core::PolicyGraph g, double scale, int missing,
+                         const core::EvaluateOptions& eval, ExtractReport& rep) {
   g = RemoveUnreachable(g);
   for (int i = 0; i < g.num_nodes(); ++i)
     rep.backup_residual = std::max(rep.backup_residual, BackupResidual(m, g, g.values, i));
 
-  const double scale = std::max(1.0, vs[start_vec].values.cwiseAbs().maxCoeff());
   const double tol = 1e-6 * scale;
   // Successors the solver left open (-1) point to the start node; that is harmless exactly when
   // the vectors remain a fixed point of the graph, so only the backup residual decides closedness.
   rep.closed = rep.backup_residual <= tol;
-  EvaluateOptions eo = eval;
+  core::EvaluateOptions eo = eval;
   eo.bound_when_cut = true;
-  auto ev = Evaluate(m, g, eo);
+  auto ev = core::Evaluate(m, g, eo);
   if (ev && ev->error_bound > 0) {  // cut: bounds only; the values stay the solver's
     rep.value_bounds = {ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound};
     ev = diag::Error(std::string("policy evaluation stopped by ") +
-                     (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                     (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
                      " (value within [" + Fmt(rep.value_bounds->first) + ", " +
                      Fmt(rep.value_bounds->second) + "])");
   }
@@ -161,6 +166,66 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFuncti
   if (!msg.empty()) msg.resize(msg.size() - 2);
   rep.message = msg;
   return g;
+}
+
+// The node best at b0 by its value vector (ties: lowest index), as ValueFunction::BestAt.
+int BestNodeAt(const std::vector<Eigen::VectorXd>& values, const Eigen::VectorXd& b) {
+  int best = -1;
+  double best_v = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i].dot(b);
+    if (v > best_v) {
+      best_v = v;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf, ExtractReport* report,
+                                          const core::EvaluateOptions& eval) {
+  ExtractReport local;
+  ExtractReport& rep = report ? *report : local;
+  rep = ExtractReport{};
+  if (vf.vectors.empty()) return diag::Error("cannot extract a policy graph from an empty value function");
+  for (const auto& v : vf.vectors)
+    if (auto e = CheckVector(m, v.values, v.action)) return *e;
+  const int start = vf.BestAt(m.start);
+  rep.solver_value = vf.vectors[start].values.dot(m.start);
+  const double scale = std::max(1.0, vf.vectors[start].values.cwiseAbs().maxCoeff());
+  int missing = 0;  // successors the solver left open for a possible observation
+  core::PolicyGraph g;
+  if (HasSuccessorGraph(m, vf)) {
+    rep.from_successors = true;
+    g = GraphFromSuccessors(m, vf, start, &missing);
+  } else {
+    g = GraphFromBeliefs(m, vf, start);
+  }
+  return Finish(m, std::move(g), scale, missing, eval, rep);
+}
+
+diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::PolicyGraph& graph, ExtractReport* report,
+                                          const core::EvaluateOptions& eval) {
+  ExtractReport local;
+  ExtractReport& rep = report ? *report : local;
+  rep = ExtractReport{};
+  if (graph.num_nodes() == 0 || graph.values.size() != static_cast<size_t>(graph.num_nodes()))
+    return diag::Error("a solver's policy graph needs a value vector per node");
+  if (graph.num_observations != m.num_observations() ||
+      graph.next.size() != static_cast<size_t>(graph.num_nodes()) * graph.num_observations)
+    return diag::Error("the solver's policy graph does not fit the model's observations");
+  for (int x : graph.next)
+    if (x < 0 || x >= graph.num_nodes()) return diag::Error("the solver's policy graph has a successor out of range");
+  for (int n = 0; n < graph.num_nodes(); ++n)
+    if (auto e = CheckVector(m, graph.values[n], graph.action[n])) return *e;
+  core::PolicyGraph g = graph;
+  g.start = BestNodeAt(g.values, m.start);
+  rep.from_successors = true;
+  rep.solver_value = g.values[g.start].dot(m.start);
+  const double scale = std::max(1.0, g.values[g.start].cwiseAbs().maxCoeff());
+  return Finish(m, std::move(g), scale, /*missing=*/0, eval, rep);
 }
 
 }  // namespace ipomdpc::policy

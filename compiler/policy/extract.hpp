@@ -5,11 +5,11 @@
 #include <string>
 #include <utility>
 
+#include "core/evaluate.hpp"
+#include "core/policy_graph.hpp"
+#include "core/value_function.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/evaluate.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/value_function.hpp"
 
 namespace ipomdpc::policy {
 
@@ -36,7 +36,13 @@ struct ExtractReport {
 /// breadth-first order. The graph's `values` are its exact values (Evaluate) when evaluation
 /// succeeds, else the alpha vectors. An observation that cannot occur leads to the start node.
 /// `eval` is handed to that evaluation: a finite horizon (needed at discount 1) and the time budget.
-diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFunction& vf,
-                                    ExtractReport* report = nullptr, const EvaluateOptions& eval = {});
+diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf,
+                                          ExtractReport* report = nullptr, const core::EvaluateOptions& eval = {});
+
+/// From a solver's own policy graph (the controller solvers': SolveResult::graph), which must
+/// carry a value vector per node: as from a closed value function of those vectors and
+/// successors (the start node is the node best at b0 by its vector), so both give the same graph.
+diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::PolicyGraph& graph,
+                                          ExtractReport* report = nullptr, const core::EvaluateOptions& eval = {});
 
 }  // namespace ipomdpc::policy

@@ -2,17 +2,17 @@
 
 #include <gtest/gtest.h>
 
-#include "policy/evaluate.hpp"
-#include "policy/test_models.hpp"
+#include "core/evaluate.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::policy {
 namespace {
 
 // The exact values of "listen once, open the opposite door, start over" (see evaluate_test):
 // node 0 listen (v0, v0); node 1 open-right (10 + g v0, -100 + g v0); node 2 open-left mirrored.
-solve::ValueFunction ListenOnceThenOpenVectors(bool with_successors) {
+core::ValueFunction ListenOnceThenOpenVectors(bool with_successors) {
   const double g = 0.95, v0 = -7.175 / 0.0975;
-  solve::ValueFunction vf;
+  core::ValueFunction vf;
   vf.vectors.resize(4);
   vf.vectors[0].values = Eigen::Vector2d(v0, v0);
   vf.vectors[0].action = 0;
@@ -34,7 +34,7 @@ solve::ValueFunction ListenOnceThenOpenVectors(bool with_successors) {
 }
 
 TEST(Extract, ClosedValueFunctionUsesSuccessorsAndDropsUnreachable) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   ExtractReport rep;
   auto g = Extract(m, ListenOnceThenOpenVectors(true), &rep);
   ASSERT_TRUE(g.ok()) << g.error().message;
@@ -55,7 +55,7 @@ TEST(Extract, ClosedValueFunctionUsesSuccessorsAndDropsUnreachable) {
 // forever: one node worth -20, better than the vectors claim, but not closed (the vector is not
 // the backup of listen-forever).
 TEST(Extract, BeliefMethodFromUnclosedVectors) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   ExtractReport rep;
   auto g = Extract(m, ListenOnceThenOpenVectors(false), &rep);
   ASSERT_TRUE(g.ok());
@@ -71,8 +71,8 @@ TEST(Extract, BeliefMethodFromUnclosedVectors) {
 
 // A lying value function: claims 100 everywhere for always-listen. The graph is worth -20.
 TEST(Extract, ReportsValueLoss) {
-  auto m = testing::Tiger95();
-  solve::ValueFunction vf;
+  auto m = support::Tiger95();
+  core::ValueFunction vf;
   vf.vectors.resize(1);
   vf.vectors[0].values = Eigen::Vector2d(100, 100);
   vf.vectors[0].action = 0;
@@ -88,8 +88,8 @@ TEST(Extract, ReportsValueLoss) {
 }
 
 TEST(Extract, EmptyValueFunctionIsAnError) {
-  auto m = testing::Tiger95();
-  EXPECT_FALSE(Extract(m, solve::ValueFunction{}).ok());
+  auto m = support::Tiger95();
+  EXPECT_FALSE(Extract(m, core::ValueFunction{}).ok());
 }
 
 }  // namespace

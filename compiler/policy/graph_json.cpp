@@ -35,7 +35,7 @@ diag::Diagnostic ErrorAt(const std::shared_ptr<const diag::SourceFile>& file, si
 
 }  // namespace
 
-std::string WritePolicyGraphJson(const ir::Model& m, const PolicyGraph& g, const std::string& generator) {
+ordered PolicyGraphJson(const ir::Model& m, const core::PolicyGraph& g, const std::string& generator) {
   ordered j = Header(m, "ipomdpc-policy-graph", generator);
   j["start"] = g.start;
   ordered nodes = ordered::array();
@@ -50,10 +50,14 @@ std::string WritePolicyGraphJson(const ir::Model& m, const PolicyGraph& g, const
     nodes.push_back(node);
   }
   j["nodes"] = nodes;
-  return j.dump(2) + "\n";
+  return j;
 }
 
-std::string WriteAlphaVectorsJson(const ir::Model& m, const solve::ValueFunction& vf,
+std::string WritePolicyGraphJson(const ir::Model& m, const core::PolicyGraph& g, const std::string& generator) {
+  return PolicyGraphJson(m, g, generator).dump(2) + "\n";
+}
+
+std::string WriteAlphaVectorsJson(const ir::Model& m, const core::ValueFunction& vf,
                                   const std::string& generator) {
   ordered j = Header(m, "ipomdpc-alpha-vectors", generator);
   ordered vs = ordered::array();
@@ -120,7 +124,7 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
     PolicyJson out;
     if (format == "ipomdpc-policy-graph") {
       out.is_graph = true;
-      PolicyGraph& g = out.graph;
+      core::PolicyGraph& g = out.graph;
       g.num_observations = Z;
       const auto& nodes = j.at("nodes");
       const int n = static_cast<int>(nodes.size());
@@ -153,7 +157,7 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
     } else if (format == "ipomdpc-alpha-vectors") {
       out.is_graph = false;
       for (const auto& v : j.at("vectors")) {
-        solve::AlphaVector av;
+        core::AlphaVector av;
         if (!action_of(v.at("action"), &av.action)) return err("alpha vector with an unknown action");
         if (!vector_of(v.at("values"), &av.values))
           return err("alpha vector size does not match the model's states");

@@ -1,6 +1,7 @@
 #pragma once
-// The policy-graph JSON file: written by `ipomdpc compile --emit json` (emit/ calls
-// WritePolicyGraphJson) and read back by `ipomdpc simulate --policy FILE.json`.
+// The policy-graph JSON file: written by `ipomdpc compile --format json` (emit/graph_emitters.cpp
+// adds the keys a generated header stamps to PolicyGraphJson's object) and read back by
+// `ipomdpc simulate --policy FILE.json`.
 //
 // Schema "ipomdpc-policy-graph", version 1 (keys in this order; arrays in node order):
 //   {
@@ -25,25 +26,30 @@
 //    "vectors": [{"action": 0, "values": [...]}, ...]}
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/policy_graph.hpp"
+#include "core/value_function.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/value_function.hpp"
 
 namespace ipomdpc::policy {
 
+/// The schema's object, keys in the order above ("generator" only when not empty).
+nlohmann::ordered_json PolicyGraphJson(const ir::Model& m, const core::PolicyGraph& g,
+                                       const std::string& generator = "");
+
 /// JSON text (2-space indent, trailing newline), deterministic for the same inputs.
-std::string WritePolicyGraphJson(const ir::Model& m, const PolicyGraph& g, const std::string& generator = "");
-std::string WriteAlphaVectorsJson(const ir::Model& m, const solve::ValueFunction& vf,
+std::string WritePolicyGraphJson(const ir::Model& m, const core::PolicyGraph& g, const std::string& generator = "");
+std::string WriteAlphaVectorsJson(const ir::Model& m, const core::ValueFunction& vf,
                                   const std::string& generator = "");
 
 /// A policy file's content: a graph or an alpha-vector set.
 struct PolicyJson {
   bool is_graph = true;
-  PolicyGraph graph;
-  solve::ValueFunction vectors;
+  core::PolicyGraph graph;
+  core::ValueFunction vectors;
 };
 
 /// Parses either schema and checks it against `m` (sizes; names when present). Errors point into

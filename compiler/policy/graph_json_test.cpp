@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "policy/pomdp_solve_files.hpp"
-#include "policy/test_models.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::policy {
 namespace {
@@ -13,8 +13,8 @@ std::shared_ptr<const diag::SourceFile> File(std::string name, std::string text)
 }
 
 TEST(GraphJson, RoundTripsExactly) {
-  auto m = testing::Tiger95();
-  PolicyGraph g;
+  auto m = support::Tiger95();
+  core::PolicyGraph g;
   g.num_observations = 2;
   g.action = {0, 2, 1};
   g.next = {1, 2, 0, 0, 0, 0};
@@ -33,7 +33,7 @@ TEST(GraphJson, RoundTripsExactly) {
 }
 
 TEST(GraphJson, ActionNamesAndErrors) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto ok = ReadPolicyJson(File("a.json", R"({"format":"ipomdpc-policy-graph","version":1,"start":0,
                         "nodes":[{"action":"listen","next":[0,0]}]})"),
                            m);
@@ -55,7 +55,7 @@ TEST(GraphJson, ActionNamesAndErrors) {
 }
 
 TEST(PomdpSolveFiles, ReadsAlphaAndPg) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto vf = ReadAlphaFile(File("t.alpha", "0\n-20 -20\n\n2\n-59.9 -169.9\n"), m);
   ASSERT_TRUE(vf.ok()) << vf.error().message;
   ASSERT_EQ(vf->vectors.size(), 2u);
@@ -83,7 +83,7 @@ namespace {
 // A pomdp-solve .alpha/.pg pair on disk (always-listen plus an unreachable open-right node) read
 // through ReadPolicyFile: the .pg becomes a graph, the .alpha alone an alpha-vector policy.
 TEST(PolicyFile, ReadsPgWithItsAlphaAndJson) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   const std::string dir = ::testing::TempDir();
   {
     std::ofstream(dir + "/h7_t.alpha") << "0\n-20 -20\n\n2\n-59 -169\n";

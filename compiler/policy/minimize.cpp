@@ -8,7 +8,7 @@ namespace ipomdpc::policy {
 namespace {
 
 // Nodes reachable from g.start, in breadth-first order (successors in observation order).
-std::vector<int> ReachableBfs(const PolicyGraph& g) {
+std::vector<int> ReachableBfs(const core::PolicyGraph& g) {
   std::vector<int> order;
   std::vector<char> seen(g.num_nodes(), 0);
   order.push_back(g.start);
@@ -27,8 +27,8 @@ std::vector<int> ReachableBfs(const PolicyGraph& g) {
 
 // The quotient of g by `cls` (class per node, -1 for dropped nodes): each class takes the action,
 // successors and values of its representative `rep[c]`, successors mapped to classes.
-PolicyGraph Quotient(const PolicyGraph& g, const std::vector<int>& cls, const std::vector<int>& rep) {
-  PolicyGraph q;
+core::PolicyGraph Quotient(const core::PolicyGraph& g, const std::vector<int>& cls, const std::vector<int>& rep) {
+  core::PolicyGraph q;
   q.num_observations = g.num_observations;
   const int k = static_cast<int>(rep.size());
   q.action.resize(k);
@@ -46,7 +46,7 @@ PolicyGraph Quotient(const PolicyGraph& g, const std::vector<int>& cls, const st
 }
 
 // Restricts g to its reachable nodes, renumbered in breadth-first order from the start (start = 0).
-PolicyGraph CanonicalReachable(const PolicyGraph& g) {
+core::PolicyGraph CanonicalReachable(const core::PolicyGraph& g) {
   std::vector<int> order = ReachableBfs(g);
   std::vector<int> cls(g.num_nodes(), -1);
   for (size_t i = 0; i < order.size(); ++i) cls[order[i]] = static_cast<int>(i);
@@ -56,7 +56,7 @@ PolicyGraph CanonicalReachable(const PolicyGraph& g) {
 // Hopcroft partition refinement on a complete, reachable graph. Returns a block id per node,
 // with the coarsest partition in which nodes of one block have the same action and, for every
 // observation, successors in the same block.
-std::vector<int> CoarsestPartition(const PolicyGraph& g) {
+std::vector<int> CoarsestPartition(const core::PolicyGraph& g) {
   const int n = g.num_nodes(), Z = g.num_observations;
   // Inverse transitions, CSR per observation: preds of q under z.
   std::vector<std::vector<int>> inv_start(Z, std::vector<int>(n + 1, 0)), inv(Z, std::vector<int>(n));
@@ -140,10 +140,10 @@ std::vector<int> CoarsestPartition(const PolicyGraph& g) {
 
 }  // namespace
 
-PolicyGraph RemoveUnreachable(const PolicyGraph& g) { return CanonicalReachable(g); }
+core::PolicyGraph RemoveUnreachable(const core::PolicyGraph& g) { return CanonicalReachable(g); }
 
-PolicyGraph Minimize(const PolicyGraph& g0, const MinimizeOptions& opts) {
-  PolicyGraph g = CanonicalReachable(g0);
+core::PolicyGraph Minimize(const core::PolicyGraph& g0, const MinimizeOptions& opts) {
+  core::PolicyGraph g = CanonicalReachable(g0);
   const int n = g.num_nodes();
   if (opts.merge_tolerance && g.values.size() == static_cast<size_t>(n)) {
     // Greedy clustering in canonical order: a node joins the first earlier representative with the

@@ -4,7 +4,7 @@
 
 #include <optional>
 
-#include "policy/policy_graph.hpp"
+#include "core/policy_graph.hpp"
 
 namespace ipomdpc::policy {
 
@@ -17,10 +17,10 @@ struct MinimizeOptions {
 /// Returns the minimal equivalent graph (unreachable nodes removed, start node first, nodes in
 /// breadth-first order from the start so the output is canonical).
 /// Requires every successor in range (PolicyGraph's invariant). With merge_tolerance the merged
-/// node keeps its representative's value vector: re-evaluate (policy::Evaluate, ValueLost).
-PolicyGraph Minimize(const PolicyGraph& g, const MinimizeOptions& opts = {});
+/// node keeps its representative's value vector: re-evaluate (core::Evaluate, ValueLost).
+core::PolicyGraph Minimize(const core::PolicyGraph& g, const MinimizeOptions& opts = {});
 
 /// Only the nodes reachable from the start, renumbered in breadth-first order (start = 0).
-PolicyGraph RemoveUnreachable(const PolicyGraph& g);
+core::PolicyGraph RemoveUnreachable(const core::PolicyGraph& g);
 
 }  // namespace ipomdpc::policy

@@ -10,7 +10,7 @@ namespace {
 
 // Moore-style refinement by signatures until stable: O(n^2 Z) and obviously right; the oracle
 // for Hopcroft. Returns the number of classes among the nodes reachable from the start.
-int NaiveClassCount(const PolicyGraph& g) {
+int NaiveClassCount(const core::PolicyGraph& g) {
   const int n = g.num_nodes();
   std::vector<char> reach(n, 0);
   std::vector<int> stack{g.start};
@@ -51,13 +51,13 @@ int NaiveClassCount(const PolicyGraph& g) {
 // Two copies of "listen, then open the opposite door" that point into each other, plus an
 // unreachable node: behaviourally there are 3 nodes.
 TEST(Minimize, MergesDuplicatedCyclesAndDropsUnreachable) {
-  PolicyGraph g;
+  core::PolicyGraph g;
   g.num_observations = 2;
   //           0  1  2  3  4  5  6
   g.action = {0, 2, 1, 0, 2, 1, 1};
   g.next = {1, 2, /*1*/ 3, 3, /*2*/ 3, 0, /*3*/ 4, 5, /*4*/ 0, 0, /*5*/ 3, 3, /*6*/ 0, 0};
   g.start = 0;
-  PolicyGraph m = Minimize(g);
+  core::PolicyGraph m = Minimize(g);
   ASSERT_EQ(m.num_nodes(), 3);
   EXPECT_EQ(m.start, 0);
   EXPECT_EQ(m.action, (std::vector<int>{0, 2, 1}));
@@ -65,21 +65,21 @@ TEST(Minimize, MergesDuplicatedCyclesAndDropsUnreachable) {
 }
 
 TEST(Minimize, DifferentActionsStayApart) {
-  PolicyGraph g;
+  core::PolicyGraph g;
   g.num_observations = 1;
   g.action = {0, 0, 1};
   g.next = {1, 2, 0};  // a chain 0 -> 1 -> 2 -> 0: 0 and 1 differ by their successors
-  PolicyGraph m = Minimize(g);
+  core::PolicyGraph m = Minimize(g);
   EXPECT_EQ(m.num_nodes(), 3);
 }
 
 TEST(Minimize, StartNotZeroIsRenumberedCanonically) {
-  PolicyGraph g;
+  core::PolicyGraph g;
   g.num_observations = 2;
   g.action = {1, 0, 0};
   g.next = {0, 0, 0, 2, 0, 1};
   g.start = 2;  // 2 -> (0, 1); 1 -> (0, 2): nodes 1 and 2 are equivalent
-  PolicyGraph m = Minimize(g);
+  core::PolicyGraph m = Minimize(g);
   ASSERT_EQ(m.num_nodes(), 2);
   EXPECT_EQ(m.start, 0);
   EXPECT_EQ(m.action, (std::vector<int>{0, 1}));
@@ -89,7 +89,7 @@ TEST(Minimize, StartNotZeroIsRenumberedCanonically) {
 TEST(Minimize, AgreesWithNaiveRefinementOnRandomGraphs) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 300; ++trial) {
-    PolicyGraph g;
+    core::PolicyGraph g;
     const int n = 1 + static_cast<int>(rng() % 60);
     g.num_observations = 1 + static_cast<int>(rng() % 3);
     const int actions = 1 + static_cast<int>(rng() % 3);
@@ -100,10 +100,10 @@ TEST(Minimize, AgreesWithNaiveRefinementOnRandomGraphs) {
       for (int z = 0; z < g.num_observations; ++z) g.next.push_back(static_cast<int>(rng() % span));
     }
     g.start = static_cast<int>(rng() % n);
-    PolicyGraph m = Minimize(g);
+    core::PolicyGraph m = Minimize(g);
     ASSERT_EQ(m.num_nodes(), NaiveClassCount(g)) << "trial " << trial;
     // Minimal graphs are fixed points, and the result is canonical.
-    PolicyGraph again = Minimize(m);
+    core::PolicyGraph again = Minimize(m);
     EXPECT_EQ(again.action, m.action);
     EXPECT_EQ(again.next, m.next);
     EXPECT_EQ(NaiveClassCount(m), m.num_nodes());
@@ -111,7 +111,7 @@ TEST(Minimize, AgreesWithNaiveRefinementOnRandomGraphs) {
 }
 
 TEST(Minimize, MergeToleranceMergesCloseValueVectors) {
-  PolicyGraph g;
+  core::PolicyGraph g;
   g.num_observations = 1;
   g.action = {0, 0, 0};
   g.next = {1, 2, 2};  // a chain into a self-loop: exact minimization already merges all (same action)
@@ -125,7 +125,7 @@ TEST(Minimize, MergeToleranceMergesCloseValueVectors) {
   EXPECT_EQ(Minimize(g).num_nodes(), 3);
   MinimizeOptions o;
   o.merge_tolerance = 0.1;
-  PolicyGraph m = Minimize(g, o);
+  core::PolicyGraph m = Minimize(g, o);
   EXPECT_EQ(m.num_nodes(), 2);
   EXPECT_EQ(m.next, (std::vector<int>{0, 1, 0, 0}));
   o.merge_tolerance = 0.01;

@@ -53,14 +53,14 @@ bool ParseInt(std::string_view t, int* v) {
 
 }  // namespace
 
-diag::Expected<solve::ValueFunction> ReadAlphaFile(const std::shared_ptr<const diag::SourceFile>& file,
+diag::Expected<core::ValueFunction> ReadAlphaFile(const std::shared_ptr<const diag::SourceFile>& file,
                                                    const ir::Model& m) {
   auto toks = Tokenize(file->text());
   const int S = m.num_states();
-  solve::ValueFunction vf;
+  core::ValueFunction vf;
   size_t i = 0;
   while (i < toks.size()) {
-    solve::AlphaVector v;
+    core::AlphaVector v;
     if (!ParseInt(toks[i].text, &v.action) || v.action < 0 || v.action >= m.num_actions())
       return diag::Error(diag::Location{file, toks[i].offset},
                          "expected an action index in 0.." + std::to_string(m.num_actions() - 1));
@@ -81,7 +81,7 @@ diag::Expected<solve::ValueFunction> ReadAlphaFile(const std::shared_ptr<const d
 }
 
 std::optional<diag::Diagnostic> ReadPgFile(const std::shared_ptr<const diag::SourceFile>& file,
-                                           const ir::Model& m, solve::ValueFunction* vf) {
+                                           const ir::Model& m, core::ValueFunction* vf) {
   auto toks = Tokenize(file->text());
   const int Z = m.num_observations();
   const int K = static_cast<int>(vf->vectors.size());
@@ -121,7 +121,7 @@ std::optional<diag::Diagnostic> ReadPgFile(const std::shared_ptr<const diag::Sou
   return std::nullopt;
 }
 
-std::string WriteAlphaFile(const solve::ValueFunction& vf) {
+std::string WriteAlphaFile(const core::ValueFunction& vf) {
   std::string out;
   for (const auto& v : vf.vectors) {
     out += std::to_string(v.action) + "\n";

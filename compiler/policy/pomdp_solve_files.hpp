@@ -9,20 +9,20 @@
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "solve/value_function.hpp"
+#include "core/value_function.hpp"
 
 namespace ipomdpc::policy {
 
 /// Reads an .alpha file's vectors (closed = false, no successors).
-diag::Expected<solve::ValueFunction> ReadAlphaFile(const std::shared_ptr<const diag::SourceFile>& file,
+diag::Expected<core::ValueFunction> ReadAlphaFile(const std::shared_ptr<const diag::SourceFile>& file,
                                                    const ir::Model& m);
 
 /// Adds a .pg's successors to the vectors read from its .alpha (closed = true). Errors when the
 /// node count or a successor does not match.
 std::optional<diag::Diagnostic> ReadPgFile(const std::shared_ptr<const diag::SourceFile>& file,
-                                           const ir::Model& m, solve::ValueFunction* vf);
+                                           const ir::Model& m, core::ValueFunction* vf);
 
 /// Writes pomdp-solve's formats (for interoperability and tests).
-std::string WriteAlphaFile(const solve::ValueFunction& vf);
+std::string WriteAlphaFile(const core::ValueFunction& vf);
 
 }  // namespace ipomdpc::policy

@@ -9,8 +9,7 @@
 #include <cmath>
 #include <map>
 
-#include "parse/cassandra/parser.hpp"
-#include "policy/evaluate.hpp"
+#include "core/evaluate.hpp"
 #include "policy/extract.hpp"
 #include "policy/minimize.hpp"
 #include "policy/simulate.hpp"
@@ -18,16 +17,10 @@
 #include "solve/controller/nlp_controller.hpp"
 #include "solve/point/bounds.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::policy {
 namespace {
-
-ir::Model Load(const std::string& name) {
-  diag::Sink sink;
-  auto m = parse::ParseCassandraFile(std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/" + name, {}, sink);
-  EXPECT_TRUE(m.ok()) << name << ": " << (m.ok() ? "" : m.error().message);
-  return m.ok() ? std::move(*m) : ir::Model{};
-}
 
 class SharedModel : public ::testing::TestWithParam<const char*> {};
 
@@ -36,14 +29,14 @@ class SharedModel : public ::testing::TestWithParam<const char*> {};
 // (a 95% interval would miss on about one model in twenty by design; 4 SE misses with
 // probability 6e-5). The exact infinite-horizon value must be within the truncation bound.
 TEST_P(SharedModel, ExactEvaluationEqualsSimulation) {
-  ir::Model m = Load(GetParam());
+  ir::Model m = support::LoadModel(GetParam());
   ASSERT_GT(m.num_states(), 0);
   solve::SolverOptions o;
-  o.max_nodes = 3;
-  solve::StopControl stop(20.0);
+  o.controller.max_nodes = 3;
+  core::StopControl stop(20.0);
   auto r = solve::controller::RunBpi(m, o, stop);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  const PolicyGraph& g = r->deterministic;
+  const core::PolicyGraph& g = r->deterministic;
   // Never above the fast informed upper bound; never below the best blind policy (BPI's start).
   const auto bounds = solve::point::ComputeInitialBounds(m);
   const double tol = 1e-6 * std::max(1.0, std::abs(bounds.fib));
@@ -56,10 +49,10 @@ TEST_P(SharedModel, ExactEvaluationEqualsSimulation) {
   so.seed = 2026;
   auto sim = Simulate(m, g, so);
   ASSERT_TRUE(sim.ok());
-  EvaluateOptions fo;
+  core::EvaluateOptions fo;
   fo.horizon = so.steps;
-  auto ev_t = Evaluate(m, g, fo);
-  auto ev = Evaluate(m, g);
+  auto ev_t = core::Evaluate(m, g, fo);
+  auto ev = core::Evaluate(m, g);
   ASSERT_TRUE(ev_t.ok() && ev.ok());
   const double se = sim->stddev / std::sqrt(so.runs);
   EXPECT_NEAR(sim->mean, ev_t->value_at_start, 4 * se + 1e-9)
@@ -69,9 +62,9 @@ TEST_P(SharedModel, ExactEvaluationEqualsSimulation) {
               std::pow(m.discount, so.steps) * rmax / (1 - m.discount) + 1e-9);
   // The alpha-vector view (belief tracking over the graph's exact value vectors) is simulated too;
   // it acts greedily on those vectors, so it is at least as good as the graph up to noise.
-  solve::ValueFunction vf;
+  core::ValueFunction vf;
   for (int n = 0; n < g.num_nodes(); ++n) {
-    solve::AlphaVector av;
+    core::AlphaVector av;
     av.values = ev->V.row(n).transpose();
     av.action = g.action[n];
     vf.vectors.push_back(av);
@@ -83,19 +76,20 @@ TEST_P(SharedModel, ExactEvaluationEqualsSimulation) {
 
 // The controller NLP (2 nodes, 2 random restarts) on the small models: below the upper bound.
 TEST_P(SharedModel, NlpStaysBelowTheUpperBound) {
-  ir::Model m = Load(GetParam());
+  ir::Model m = support::LoadModel(GetParam());
   ASSERT_GT(m.num_states(), 0);
   if (m.num_states() > 20) GTEST_SKIP() << "kept fast: small models only";
   solve::SolverOptions o;
-  o.max_nodes = 2;
-  solve::StopControl stop(20.0);
-  auto r = solve::controller::RunNlp(m, o, stop, 2);
+  o.controller.max_nodes = 2;
+  o.controller.nlp.restarts = 2;
+  core::StopControl stop(20.0);
+  auto r = solve::controller::RunNlp(m, o, stop);
   ASSERT_TRUE(r.ok()) << r.error().message;
   const auto bounds = solve::point::ComputeInitialBounds(m);
   const double tol = 1e-6 * std::max(1.0, std::abs(bounds.fib));
   EXPECT_LE(r->stochastic_value, bounds.fib + tol);
   EXPECT_LE(r->deterministic_value, bounds.fib + tol);
-  auto ev = Evaluate(m, r->deterministic);
+  auto ev = core::Evaluate(m, r->deterministic);
   ASSERT_TRUE(ev.ok());
   EXPECT_NEAR(ev->value_at_start, r->deterministic_value,
               1e-9 * std::max(1.0, std::abs(r->deterministic_value)));
@@ -117,12 +111,12 @@ INSTANTIATE_TEST_SUITE_P(Benchmarks, SharedModel,
 // mirror image); opening resets to the start — 5 nodes, as pomdp-solve's converged .pg has
 // reachable. Its certified value equals the solver's value at b0 and pomdp-solve's 19.371368.
 TEST(TigerExact, MinimizedGraphHasTheKnownShapeAndValue) {
-  ir::Model m = Load("tiger.95.POMDP");
+  ir::Model m = support::LoadModel("tiger.95.POMDP");
   solve::SolverOptions o;
   o.solver = "incprune";
   auto solver = solve::MakeSolver(o);
   ASSERT_TRUE(solver.ok()) << solver.error().message;  // the exact family is always built
-  solve::StopControl stop(120.0);
+  core::StopControl stop(120.0);
   auto r = (**solver)(m, stop);
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_TRUE(r->stats.converged);
@@ -130,8 +124,8 @@ TEST(TigerExact, MinimizedGraphHasTheKnownShapeAndValue) {
   auto g = Extract(m, r->value_function, &rep);
   ASSERT_TRUE(g.ok()) << g.error().message;
   EXPECT_FALSE(rep.lost_value) << rep.message;
-  PolicyGraph mg = Minimize(*g);
-  auto ev = Evaluate(m, mg);
+  core::PolicyGraph mg = Minimize(*g);
+  auto ev = core::Evaluate(m, mg);
   ASSERT_TRUE(ev.ok());
   const double solver_value = r->value_function.ValueAt(m.start);
   EXPECT_NEAR(ev->value_at_start, solver_value, 1e-6);

@@ -6,25 +6,21 @@
 #include <thread>
 #include <vector>
 
-#include "policy/belief_update.hpp"
+#include "core/belief_update.hpp"
+#include "core/random.hpp"
+#include "core/sample.hpp"
 
 namespace ipomdpc::policy {
 
 namespace {
 
-uint64_t SplitMix64(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// A small, portable generator (xoshiro256**): the same stream on every platform, unlike the
-// std:: distributions.
+// A small, portable generator (xoshiro256**, seeded by SplitMix64 as its authors advise): the
+// same stream on every platform, unlike the std:: distributions.
 class Rng {
  public:
   explicit Rng(uint64_t seed) {
-    for (auto& w : s_) w = SplitMix64(seed);
+    core::SplitMix64 init(seed);
+    for (auto& w : s_) w = init.Next();
   }
   uint64_t Next() {
     const uint64_t result = Rotl(s_[1] * 5, 7) * 9;
@@ -44,29 +40,8 @@ class Rng {
   uint64_t s_[4];
 };
 
-int SampleRow(const ir::SparseMatrix& M, int row, Rng& rng) {
-  double u = rng.Uniform(), cum = 0;
-  int last = -1;
-  for (ir::SparseMatrix::InnerIterator it(M, row); it; ++it) {
-    if (it.value() <= 0) continue;
-    cum += it.value();
-    last = static_cast<int>(it.col());
-    if (u < cum) return last;
-  }
-  return last;  // rounding: the last possible entry
-}
-
-int SampleDense(const Eigen::VectorXd& p, Rng& rng) {
-  double u = rng.Uniform(), cum = 0;
-  int last = -1;
-  for (Eigen::Index i = 0; i < p.size(); ++i) {
-    if (p[i] <= 0) continue;
-    cum += p[i];
-    last = static_cast<int>(i);
-    if (u < cum) return last;
-  }
-  return last;
-}
+int SampleRow(const ir::SparseMatrix& M, int row, Rng& rng) { return core::SampleRow(M, row, rng.Uniform()); }
+int SampleDense(const Eigen::VectorXd& p, Rng& rng) { return core::SampleVector(p, rng.Uniform()); }
 
 // Runs `one_run(run, rng) -> return` for every run over threads; statistics in run order.
 template <typename OneRun>
@@ -115,14 +90,12 @@ std::optional<diag::Diagnostic> CheckOptions(const SimulateOptions& o) {
 }  // namespace
 
 uint64_t RunSeed(uint64_t root, uint64_t run) {
-  uint64_t s = root;
-  uint64_t a = SplitMix64(s);
-  s = a ^ run;
-  SplitMix64(s);
-  return SplitMix64(s);
+  core::SplitMix64 mixed(core::SplitMix64(root).Next() ^ run);
+  mixed.Next();
+  return mixed.Next();
 }
 
-diag::Expected<SimulationResult> Simulate(const ir::Model& m, const PolicyGraph& g,
+diag::Expected<SimulationResult> Simulate(const ir::Model& m, const core::PolicyGraph& g,
                                           const SimulateOptions& opts) {
   if (auto e = CheckOptions(opts)) return *e;
   if (g.num_nodes() == 0 || g.num_observations != m.num_observations())
@@ -147,7 +120,7 @@ diag::Expected<SimulationResult> Simulate(const ir::Model& m, const PolicyGraph&
   });
 }
 
-diag::Expected<SimulationResult> Simulate(const ir::Model& m, const solve::ValueFunction& vf,
+diag::Expected<SimulationResult> Simulate(const ir::Model& m, const core::ValueFunction& vf,
                                           const SimulateOptions& opts) {
   if (auto e = CheckOptions(opts)) return *e;
   if (vf.vectors.empty()) return diag::Error("no alpha vectors");
@@ -164,8 +137,8 @@ diag::Expected<SimulationResult> Simulate(const ir::Model& m, const solve::Value
       disc *= m.discount;
       s = SampleRow(m.T[a], s, rng);
       const int z = SampleRow(m.O[a], s, rng);
-      Eigen::VectorXd pred = Predict(m, b, a);
-      Update(m, pred, a, z, &b);  // P(z) > 0 since z was drawn from the true state
+      Eigen::VectorXd pred = core::Predict(m, b, a);
+      core::Update(m, pred, a, z, &b);  // P(z) > 0 since z was drawn from the true state
     }
     return ret;
   });

@@ -7,8 +7,8 @@
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/value_function.hpp"
+#include "core/policy_graph.hpp"
+#include "core/value_function.hpp"
 
 namespace ipomdpc::policy {
 
@@ -26,11 +26,11 @@ struct SimulationResult {
 };
 
 /// A policy graph: act per node, move along the observed edge.
-diag::Expected<SimulationResult> Simulate(const ir::Model& m, const PolicyGraph& g,
+diag::Expected<SimulationResult> Simulate(const ir::Model& m, const core::PolicyGraph& g,
                                           const SimulateOptions& opts);
 
 /// An alpha-vector policy: track the belief, act as the best vector at it.
-diag::Expected<SimulationResult> Simulate(const ir::Model& m, const solve::ValueFunction& vf,
+diag::Expected<SimulationResult> Simulate(const ir::Model& m, const core::ValueFunction& vf,
                                           const SimulateOptions& opts);
 
 /// The seed of run `run` given the root seed (SplitMix64 of both).

@@ -4,14 +4,14 @@
 
 #include <cmath>
 
-#include "policy/evaluate.hpp"
-#include "policy/test_models.hpp"
+#include "core/evaluate.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::policy {
 namespace {
 
-PolicyGraph ListenOnceThenOpen() {
-  PolicyGraph g;
+core::PolicyGraph ListenOnceThenOpen() {
+  core::PolicyGraph g;
   g.num_observations = 2;
   g.action = {0, 2, 1};
   g.next = {1, 2, 0, 0, 0, 0};
@@ -19,8 +19,8 @@ PolicyGraph ListenOnceThenOpen() {
 }
 
 TEST(Simulate, AlwaysListenIsDeterministic) {
-  auto m = testing::Tiger95();
-  PolicyGraph g;
+  auto m = support::Tiger95();
+  core::PolicyGraph g;
   g.num_observations = 2;
   g.action = {0};
   g.next = {0, 0};
@@ -33,7 +33,7 @@ TEST(Simulate, AlwaysListenIsDeterministic) {
   EXPECT_NEAR(r->mean, expect, 1e-9);
   EXPECT_NEAR(r->ci_high - r->ci_low, 0.0, 1e-9);
   // The same through an alpha-vector policy with one vector.
-  solve::ValueFunction vf;
+  core::ValueFunction vf;
   vf.vectors.resize(1);
   vf.vectors[0].values = Eigen::Vector2d(-20, -20);
   vf.vectors[0].action = 0;
@@ -45,16 +45,16 @@ TEST(Simulate, AlwaysListenIsDeterministic) {
 // The exact finite-horizon value lies in the 95% interval of the simulated mean (a test that can
 // fail: with a wrong evaluation or a biased sampler it would).
 TEST(Simulate, MatchesExactFiniteHorizonValue) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   SimulateOptions o;
   o.runs = 20000;
   o.steps = 30;
   o.seed = 12345;
   auto r = Simulate(m, ListenOnceThenOpen(), o);
   ASSERT_TRUE(r.ok());
-  EvaluateOptions eo;
+  core::EvaluateOptions eo;
   eo.horizon = 30;
-  auto ev = Evaluate(m, ListenOnceThenOpen(), eo);
+  auto ev = core::Evaluate(m, ListenOnceThenOpen(), eo);
   ASSERT_TRUE(ev.ok());
   EXPECT_LE(r->ci_low, ev->value_at_start);
   EXPECT_GE(r->ci_high, ev->value_at_start);
@@ -62,7 +62,7 @@ TEST(Simulate, MatchesExactFiniteHorizonValue) {
 }
 
 TEST(Simulate, SameResultForAnyThreadCount) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   SimulateOptions o;
   o.runs = 999;
   o.steps = 25;

@@ -504,12 +504,45 @@ diag::Expected<ir::Model> LowerProgram(const Program& program, diag::Sink& sink)
   }
 }
 
+namespace {
+
+// Where ir::Validate's rows come from: a row of T or O is the product of every factor's
+// transition (or observation) rule, so it points at the first one; the start belief and the
+// rewards at their first declaration. The model line when there is none.
+ir::LocateFn DeclarationOf(const Program& p) {
+  // The first body that is set, else `otherwise`.
+  auto first = [](const std::vector<std::optional<CBody>>& bodies, const diag::Location& otherwise) {
+    for (const auto& b : bodies)
+      if (b) return b->loc;
+    return otherwise;
+  };
+  return [&p, first](const ir::RowRef& r) -> diag::Location {
+    switch (r.kind) {
+      case ir::RowRef::kTransition:
+        return first(p.transitions, p.policies.empty() ? p.model_loc : p.policies[0].loc);
+      case ir::RowRef::kObservation:
+        return p.observations.empty() ? p.model_loc : p.observations[0].loc;
+      case ir::RowRef::kStart:
+        return first(p.start, p.model_loc);
+      case ir::RowRef::kReward:
+        return p.rewards.empty() ? p.model_loc : p.rewards[0].loc;
+    }
+    return p.model_loc;
+  };
+}
+
+}  // namespace
+
 diag::Expected<ir::Model> Lower(const ast::File& file, const LowerOptions& opts, diag::Sink& sink) {
   auto program = Resolve(file, opts.defines, sink);
   if (!program) return program.take_error();
   // Estimated from the declared sizes before anything is allocated.
   if (auto too_big = CheckModelSize(*program, opts.max_memory)) return std::move(*too_big);
-  return LowerProgram(*program, sink);
+  auto model = LowerProgram(*program, sink);
+  if (!model) return model;
+  if (auto error = ir::FirstValidationError(*model, opts.validate, sink, DeclarationOf(*program)))
+    return std::move(*error);
+  return model;
 }
 
 diag::Expected<ir::Model> LoadIpomdpFile(const std::string& path, const LowerOptions& opts, diag::Sink& sink) {

@@ -22,9 +22,13 @@ namespace ipomdpc::sema {
 struct LowerOptions {
   std::vector<Define> defines;  ///< -D name=value, in command-line order
   uint64_t max_memory = 0;      ///< --max-memory in bytes (0: sema::DefaultMaxMemory()); see size_limit.hpp
+  /// The IR checks every front end ends with (ir::Validate: --tolerance, --renormalize); a row
+  /// that fails points at the declaration that defines it (the first transition, observation,
+  /// reward or start of the model).
+  ir::ValidateOptions validate;
 };
 
-/// Resolves and lowers a parsed file. Returns the first error; warnings go to `sink`.
+/// Resolves, lowers and validates a parsed file. Returns the first error; warnings go to `sink`.
 diag::Expected<ir::Model> Lower(const ast::File& file, const LowerOptions& opts, diag::Sink& sink);
 
 /// Lowers an already resolved program (the second half of Lower).

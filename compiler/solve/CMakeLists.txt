@@ -1,6 +1,4 @@
-# solve/: every solver consumes an ir::Model and returns a SolveResult (value function + stats).
-add_library(ipomdpc_solve_core STATIC value_function.cpp stop.cpp progress.cpp)
-target_link_libraries(ipomdpc_solve_core PUBLIC ipomdpc_ir PRIVATE ipomdpc_warnings)
+# solve/: every solver consumes an ir::Model and returns a core::SolveResult (value function + stats).
 
 # Each solver family builds a library in its own folder (ipomdpc_solve_exact, _point,
 # _controller) and provides Register*Solvers() in <family>/<family>_solvers.hpp.
@@ -13,5 +11,5 @@ foreach(family exact point controller)
 endforeach()
 
 # The registry: --solver names -> solvers of every family present.
-add_library(ipomdpc_solve STATIC solver.cpp)
-target_link_libraries(ipomdpc_solve PUBLIC ipomdpc_solve_core ${IPOMDPC_SOLVER_FAMILIES} PRIVATE ipomdpc_warnings)
+add_library(ipomdpc_solve STATIC solver.cpp options.cpp)
+target_link_libraries(ipomdpc_solve PUBLIC ipomdpc_core ${IPOMDPC_SOLVER_FAMILIES} PRIVATE ipomdpc_warnings)

@@ -1,38 +1,32 @@
 #pragma once
 // The solver interface. Every solver is a function object: settings go in the constructor
-// (SolverOptions), and operator()(const ir::Model&) returns a SolveResult. Solvers see only the
-// IR. The registry in solver.cpp maps --solver names to constructors.
+// (SolverOptions, solve/options.hpp), and operator()(const ir::Model&, const StopControl&)
+// returns a SolveResult. Solvers see only the IR. The registry in solver.cpp maps --solver names
+// to constructors.
 
-#include <cstdint>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "core/progress.hpp"
+#include "core/stop.hpp"
+#include "core/value_function.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "solve/stop.hpp"
-#include "solve/value_function.hpp"
+#include "solve/options.hpp"
 
 namespace ipomdpc::solve {
 
-struct SolverOptions {
-  std::string solver;                 ///< "enum", "witness", "incprune", "pbvi", ...
-  std::optional<int> horizon;         ///< finite horizon; otherwise run to convergence
-  double epsilon = 1e-9;              ///< exact solvers: stopping rule threshold (see docs/solvers.md)
-  std::optional<double> time_limit;   ///< seconds
-  double precision = 1e-3;            ///< point-based: target gap at the start belief
-  int threads = 0;                    ///< 0 = hardware concurrency; results never depend on it
-  uint64_t seed = 1;                  ///< root seed for every random choice
-  std::string lp = "auto";            ///< LP back end for pruning: "auto", "clp", "dense" or "exact" (CGAL)
-  double prune_tolerance = 1e-9;      ///< LP/dominance tolerance
-  std::optional<int> max_nodes;       ///< controller solvers
-  bool progress = false;              ///< progress lines on stderr
-  /// Point-based solvers: called after every trial / sweep with (seconds, lower, upper) at the
-  /// start belief (for benchmarks: time to a gap, bounds over time). Optional.
-  std::function<void(double, double, double)> observer;
-};
+// What a solver takes and returns, and the facilities every solver uses, are core's types
+// (core/ is the layer below solve/ and policy/); solve/ names them unqualified.
+using core::AlphaVector;
+using core::Progress;
+using core::SolveResult;
+using core::SolveStats;
+using core::StopControl;
+using core::ValueFunction;
 
 class Solver {
  public:

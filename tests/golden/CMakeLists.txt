@@ -64,9 +64,8 @@ if(json_cases AND IPOMDPC_BUILD_TESTS)
   file(CONFIGURE OUTPUT ${gen}/json_roundtrip_headers.inc CONTENT "${json_headers}")
   file(CONFIGURE OUTPUT ${gen}/json_roundtrip_cases.inc CONTENT "${json_cases}")
   ipomdpc_add_test(golden_json_roundtrip_test SOURCES json_roundtrip_test.cpp
-                   LIBS ipomdpc_policy ipomdpc_parse_cassandra ipomdpc_sema ipomdpc_runtime nlohmann_json::nlohmann_json)
+                   LIBS ipomdpc_policy ipomdpc_runtime ipomdpc_test_support nlohmann_json::nlohmann_json LABELS golden)
   target_include_directories(golden_json_roundtrip_test PRIVATE ${gen} ${PROJECT_SOURCE_DIR}/compiler)
-  set_tests_properties(golden_json_roundtrip_test PROPERTIES LABELS golden)
 endif()
 
 # docs/images/victim_search_policy.svg is the Graphviz rendering of the victim_search golden DOT

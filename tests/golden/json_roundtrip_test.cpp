@@ -3,7 +3,7 @@
 // policy::ReadPolicyJson against the model, and
 //   - its graph (start, action per node, successor per node and observation) must equal the one
 //     the C++ emitter encoded in the same case's expected.hpp (compiled in here), and
-//   - its exact evaluation (policy::Evaluate) must equal the "certified_value" the file states,
+//   - its exact evaluation (core::Evaluate) must equal the "certified_value" the file states,
 //     and the header's kCertifiedValue.
 // The cases come from CMakeLists.txt (json_roundtrip_cases.inc: one IPOMDPC_CASE line each).
 #include <gtest/gtest.h>
@@ -15,12 +15,11 @@
 #include <sstream>
 #include <string>
 
+#include "core/evaluate.hpp"
 #include "diag/diagnostic.hpp"
 #include "json_roundtrip_headers.inc"
-#include "parse/cassandra/parser.hpp"
-#include "policy/evaluate.hpp"
 #include "policy/graph_json.hpp"
-#include "sema/lower.hpp"
+#include "support/models.hpp"
 
 namespace {
 
@@ -45,25 +44,20 @@ std::string ModelPath(const std::string& case_dir) {
   return p;
 }
 
-diag::Expected<ir::Model> Load(const std::string& path) {
-  diag::Sink sink;
-  if (path.size() > 7 && path.substr(path.size() - 7) == ".ipomdp")
-    return sema::LoadIpomdpFile(path, {}, sink);
-  return parse::ParseCassandraFile(path, {}, sink);
-}
 
 template <typename P>
 void CheckCase(const std::string& case_dir, double header_value) {
   const std::string model_path = ModelPath(case_dir);
   ASSERT_FALSE(model_path.empty()) << case_dir << "/args names no model";
-  auto model = Load(model_path);
-  ASSERT_TRUE(model.ok()) << model.error().message;
+  const ir::Model loaded = support::LoadModel(model_path);
+  ASSERT_GT(loaded.num_states(), 0);
+  const ir::Model* model = &loaded;
   auto file = diag::ReadSourceFile(case_dir + "/expected.json");
   ASSERT_TRUE(file.ok()) << file.error().message;
   auto read = policy::ReadPolicyJson(*file, *model);
   ASSERT_TRUE(read.ok()) << read.error().message;
   ASSERT_TRUE(read->is_graph);
-  const policy::PolicyGraph& g = read->graph;
+  const core::PolicyGraph& g = read->graph;
 
   using R = ipomdp::graph_runtime<P>;
   ASSERT_EQ(static_cast<std::uint32_t>(g.num_nodes()), P::num_nodes);
@@ -81,11 +75,11 @@ void CheckCase(const std::string& case_dir, double header_value) {
   const auto json = nlohmann::json::parse((*file)->text());
   ASSERT_TRUE(json.contains("certified_value")) << "no certified value in " << case_dir << "/expected.json";
   const double stated = json["certified_value"].get<double>();
-  policy::EvaluateOptions eo;
+  core::EvaluateOptions eo;
   eo.horizon = model->horizon;
   // A case compiled with --horizon N states a value over N steps.
   if (json.contains("certified_value_horizon")) eo.horizon = json["certified_value_horizon"].get<int>();
-  auto evaluation = policy::Evaluate(*model, g, eo);
+  auto evaluation = core::Evaluate(*model, g, eo);
   ASSERT_TRUE(evaluation.ok()) << evaluation.error().message;
   const double tol = 1e-9 * std::max(1.0, std::fabs(stated));
   EXPECT_NEAR(evaluation->value_at_start, stated, tol);

@@ -26,6 +26,9 @@
 #include <thread>
 #include <vector>
 
+#include "support/cli.hpp"
+#include "support/sanitizer.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -35,57 +38,10 @@ const std::string kExe = IPOMDPC_EXE;
 const std::string kBench = IPOMDPC_BENCHMARKS_DIR;
 const std::string kSource = IPOMDPC_SOURCE_DIR;
 
-// Sanitized builds (clang ASan+UBSan at -O1, scripts/sanitize) run ipomdpc about 4x slower (the
-// 10^12-state .ipomdp check: 0.11 -> 0.48 s CPU): CPU-time bounds are scaled by kSlowdown there.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kSlowdown = 4.0;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr double kSlowdown = 4.0;
-#else
-constexpr double kSlowdown = 1.0;
-#endif
-#else
-constexpr double kSlowdown = 1.0;
-#endif
+// Sanitized builds run ipomdpc several times slower: CPU-time bounds are scaled by kSlowdown there.
+constexpr double kSlowdown = ipomdpc::support::kSanitizerSlowdown;
 
-// CPU seconds used so far by process `pid` (user + system, with its reaped children) and by its
-// live children (the NLP's Ipopt process), from /proc; -1 when unreadable.
-double ProcessTreeCpuSeconds(pid_t pid) {
-  const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
-  auto read_stat = [&](pid_t p, bool with_children) -> double {
-    std::ifstream in("/proc/" + std::to_string(p) + "/stat");
-    std::string line;
-    if (!std::getline(in, line)) return -1;
-    const size_t close = line.rfind(')');
-    if (close == std::string::npos) return -1;
-    std::istringstream rest(line.substr(close + 2));  // fields from 3 (state) on
-    std::vector<std::string> f;
-    for (std::string x; rest >> x;) f.push_back(x);
-    if (f.size() < 15) return -1;
-    // fields 14-17 (utime, stime, cutime, cstime) are f[11..14]
-    double t = std::stod(f[11]) + std::stod(f[12]);
-    if (with_children) t += std::stod(f[13]) + std::stod(f[14]);
-    return t / tick;
-  };
-  double total = read_stat(pid, true);
-  if (total < 0) return -1;
-  std::ifstream kids("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
-  for (pid_t k; kids >> k;)
-    if (double c = read_stat(k, true); c > 0) total += c;
-  return total;
-}
-
-struct RunResult {
-  int exit_code = -1;           ///< -signal when killed by a signal
-  double seconds = 0;           ///< wall clock, fork to exit
-  double cpu_seconds = 0;       ///< user + system CPU time of the process (and of children it reaped)
-  double sigint_at = -1;        ///< wall clock at which SIGINT was sent (-1: not sent)
-  double deadline = -1;         ///< the deadline given to RunIpomdpc (wall clock after the start)
-  double cpu_at_deadline = -1;  ///< CPU seconds of the process tree when the deadline (or SIGINT) came
-  long max_rss_kb = 0;          ///< peak resident set size
-  std::string out, err;         ///< stdout, stderr
-};
+using RunResult = ipomdpc::support::CliRun;
 
 // Runs ipomdpc with `args` in `cwd`; after `sigint_after` seconds (when >= 0) sends SIGINT. A run
 // still going after `kill_after` seconds is killed (the test then fails instead of hanging).
@@ -93,60 +49,7 @@ struct RunResult {
 // sampled for ExpectStopsWithin.
 RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, double sigint_after = -1,
                      double kill_after = 120, double deadline = -1) {
-  const std::string stem = "ipomdpc_hardening_" + std::to_string(::getpid());
-  const fs::path err_path = fs::temp_directory_path() / (stem + ".err");
-  const fs::path out_path = fs::temp_directory_path() / (stem + ".out");
-  const auto start = Clock::now();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir(cwd.c_str()) != 0) ::_exit(127);
-    FILE* f = std::freopen(err_path.c_str(), "w", stderr);
-    FILE* o = std::freopen(out_path.c_str(), "w", stdout);
-    (void)f;
-    (void)o;
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(kExe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(kExe.c_str(), argv.data());
-    ::_exit(127);
-  }
-  RunResult r;
-  r.deadline = sigint_after >= 0 ? -1 : deadline;
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  int status = 0;
-  rusage usage{};
-  bool killed = false;
-  while (::wait4(pid, &status, WNOHANG, &usage) == 0) {
-    if (r.deadline >= 0 && r.cpu_at_deadline < 0 && elapsed() >= r.deadline)
-      r.cpu_at_deadline = ProcessTreeCpuSeconds(pid);
-    if (sigint_after >= 0 && r.sigint_at < 0 && elapsed() >= sigint_after) {
-      r.cpu_at_deadline = ProcessTreeCpuSeconds(pid);
-      ::kill(pid, SIGINT);
-      r.sigint_at = r.deadline = elapsed();
-    }
-    if (!killed && elapsed() >= kill_after) {
-      ::kill(pid, SIGKILL);
-      killed = true;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  r.seconds = elapsed();
-  r.cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                  1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-  r.max_rss_kb = usage.ru_maxrss;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-  std::ifstream in(err_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::ifstream in_out(out_path);
-  std::stringstream so;
-  so << in_out.rdbuf();
-  r.out = so.str();
-  fs::remove(err_path);
-  fs::remove(out_path);
-  return r;
+  return ipomdpc::support::RunProgram(kExe, args, {cwd, sigint_after, kill_after, deadline});
 }
 
 // The bound: a time limit or Ctrl-C is honoured within 1 s of overshoot.
@@ -179,12 +82,7 @@ void ExpectStopsWithin(const RunResult& r, const std::string& what) {
   EXPECT_LE(wall_after, 30.0) << what << ": a hang";
 }
 
-std::string ReadAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadAll(const fs::path& p) { return ipomdpc::support::ReadFile(p); }
 
 fs::path TempDir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("ipomdpc_hardening_" + std::to_string(::getpid())) / name;
@@ -214,7 +112,7 @@ TEST(ResourceLimits, TeraStateCassandraModelFailsInMilliseconds) {
   std::ofstream(dir / "big.POMDP")
       << "discount: 0.9\nvalues: reward\nstates: 1000000000000\nactions: 2\nobservations: 2\n";
   RunResult r = RunIpomdpc({"check", "big.POMDP"}, dir);
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.code, 0);
   ExpectFastAndSmall(r);
   EXPECT_NE(r.err.find("big.POMDP:3:9: error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("states"), std::string::npos) << r.err;
@@ -226,7 +124,7 @@ TEST(ResourceLimits, TeraStateIpomdpModelFailsInMilliseconds) {
                                        "agent robot {\n  actions go\n}\nreward r {\n  otherwise -> 1\n}\n"
                                        "transition s {\n  otherwise -> s\n}\nstart s = uniform\n";
   RunResult r = RunIpomdpc({"check", "big.ipomdp"}, dir);
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.code, 0);
   ExpectFastAndSmall(r);
   EXPECT_NE(r.err.find("big.ipomdp:4:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;
@@ -238,15 +136,15 @@ TEST(ResourceLimits, MaxMemoryRejectsAModelBeforeAllocating) {
   const fs::path dir = TempDir("maxmem");
   // hallway: 60 states x 5 actions x 21 observations; 4 KB is far too little, 1 GB enough.
   RunResult small = RunIpomdpc({"check", kBench + "/pomdp/hallway.POMDP", "--max-memory", "4KB"}, dir);
-  EXPECT_NE(small.exit_code, 0);
+  EXPECT_NE(small.code, 0);
   EXPECT_NE(small.err.find("60 states x 5 actions x 21 observations need at least"), std::string::npos)
       << small.err;
   EXPECT_NE(small.err.find("more than --max-memory"), std::string::npos) << small.err;
   RunResult big = RunIpomdpc({"check", kBench + "/pomdp/hallway.POMDP", "--max-memory", "1GB"}, dir);
-  EXPECT_EQ(big.exit_code, 0) << big.err;
+  EXPECT_EQ(big.code, 0) << big.err;
   const fs::path model = fs::path(kSource) / "models/victim_search.ipomdp";
   RunResult lang = RunIpomdpc({"check", model.string(), "--max-memory", "1KB"}, dir);
-  EXPECT_NE(lang.exit_code, 0);
+  EXPECT_NE(lang.code, 0);
   EXPECT_NE(lang.err.find("the model is too large: "), std::string::npos) << lang.err;
   EXPECT_NE(lang.err.find("more than --max-memory 1.0 KiB"), std::string::npos) << lang.err;
 }
@@ -282,7 +180,7 @@ TEST(ResourceLimits, TimeLimitStopsAHardSolveWithAResult) {
         {"solve", HardModelFor(solver), "--solver", solver, "--time-limit", "1", "-o", "out"}, dir, -1, 120,
         /*deadline=*/1.0);
     ExpectStopsWithin(r, "solve --solver " + solver + " --time-limit 1");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("(time limit)"), std::string::npos) << "the solve must have been cut: " << r.out;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
   }
@@ -297,7 +195,7 @@ TEST(ResourceLimits, TimeLimitStopsALongIpoptIteration) {
                             "--time-limit", "2", "-o", "out"},
                            dir, -1, 120, /*deadline=*/2.0);
   ExpectStopsWithin(r, "solve --solver nlp --max-nodes 8 --time-limit 2");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
 }
 
@@ -315,7 +213,7 @@ TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
                               "--time-limit", "1", "-o", "out"},
                              dir, -1, 120, /*deadline=*/1.0);
     ExpectStopsWithin(r, "solve search_and_safety --solver " + solver + " --time-limit 1");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.code, 0) << r.err;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
   }
 }
@@ -339,7 +237,7 @@ TEST(ResourceLimits, TimeLimitBoundsTheWholeCompile) {
                                 "--quiet", "--format", "json", "-o", "out.json"},
                                dir, -1, 120, /*deadline=*/std::stod(limit));
       ExpectStopsWithin(r, "compile --solver " + solver + " --time-limit " + limit);
-      EXPECT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_EQ(r.code, 0) << r.err;
       const std::string out = ReadAll(dir / "out.json");
       EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
       ExpectFinite(out, "output");
@@ -356,7 +254,7 @@ TEST(ResourceLimits, TimeLimitBoundsAParetoBudget) {
       {"pareto", kBench + "/pomdp/hallway.POMDP", "--max-nodes", "8", "--time-limit", "2", "--json"}, dir, -1,
       120, /*deadline=*/2.0);
   ExpectStopsWithin(r, "pareto --max-nodes 8 --time-limit 2");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   ExpectFinite(r.out, "pareto output");
   EXPECT_NE(r.out.find("\"max_nodes\": 8,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"value\": "), std::string::npos) << r.out;
@@ -369,7 +267,7 @@ TEST(ResourceLimits, CtrlCStopsAHardExactSolveWithAResult) {
                            dir, /*sigint_after=*/1.5);
   ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
   ExpectStopsWithin(r, "compile --solver incprune, SIGINT");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   const std::string out = ReadAll(dir / "out.json");
   EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
   ExpectFinite(out, "output after SIGINT");
@@ -396,7 +294,7 @@ TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
     RunResult r = RunIpomdpc(args, dir, c.sigint_after);
     ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
     ExpectStopsWithin(r, "solve --solver " + c.extra[1] + ", SIGINT");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("(interrupted)"), std::string::npos) << r.out;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
   }
@@ -404,7 +302,7 @@ TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
                            /*sigint_after=*/1.3);
   ASSERT_GE(p.sigint_at, 0) << "finished before the SIGINT: " << p.err;
   ExpectStopsWithin(p, "pareto, SIGINT");
-  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_EQ(p.code, 0) << p.err;
   EXPECT_NE(p.out.find("\"max_nodes\": 8,"), std::string::npos)
       << "the interrupted budget's point: " << p.out;
   EXPECT_EQ(p.out.find("\"max_nodes\": 16,"), std::string::npos)
@@ -437,12 +335,12 @@ TEST(Determinism, OneAndTwoThreadsDifferentDirectoriesSameBytes) {
       RunResult r1 = RunIpomdpc({"compile", model, "--solver", "incprune", "--horizon", horizon, "--threads",
                                  "1", "--quiet", "--format", format, "-o", out},
                                 a);
-      ASSERT_EQ(r1.exit_code, 0) << r1.err;
+      ASSERT_EQ(r1.code, 0) << r1.err;
       const std::string rel = fs::relative(model, b).string();
       RunResult r2 = RunIpomdpc({"compile", rel, "--solver", "incprune", "--horizon", horizon, "--threads",
                                  "2", "--quiet", "--format", format, "-o", out},
                                 b);
-      ASSERT_EQ(r2.exit_code, 0) << r2.err;
+      ASSERT_EQ(r2.code, 0) << r2.err;
       const std::string x = ReadAll(a / out), y = ReadAll(b / out);
       EXPECT_FALSE(x.empty());
       EXPECT_EQ(x, y);
@@ -460,7 +358,7 @@ TEST(Degenerate, DiscountOneWithAHorizonIsEvaluatedOverTheHorizon) {
   const std::string model = kSource + "/tests/hardening/degenerate/discount-one.POMDP";
   RunResult c =
       RunIpomdpc({"compile", model, "--horizon", "10", "--quiet", "--format", "json", "-o", "g.json"}, dir);
-  ASSERT_EQ(c.exit_code, 0) << c.err;
+  ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_EQ(c.err.find("cannot evaluate"), std::string::npos) << c.err;
   const std::string graph = ReadAll(dir / "g.json");
   std::smatch m;
@@ -512,9 +410,9 @@ TEST(Degenerate, EachSolvesOrFailsClearlyNeverNaN) {
                                         format,    "-o",           "out"};
         cmd.insert(cmd.end(), args.begin(), args.end());
         RunResult r = RunIpomdpc(cmd, dir);
-        ASSERT_GE(r.exit_code, 0) << "killed by signal " << -r.exit_code << "\n" << r.err;
+        ASSERT_GE(r.code, 0) << "killed by signal " << -r.code << "\n" << r.err;
         ExpectFinite(r.err, "stderr");
-        if (r.exit_code == 0) {
+        if (r.code == 0) {
           ExpectFinite(ReadAll(dir / "out"), "output");
         } else {
           EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;

@@ -9,32 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli.hpp"
+
 namespace {
 
 const std::string kBench = std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/";
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result Ipomdpc(const std::string& args) {
-  const std::string err_file = std::filesystem::temp_directory_path() / ("ipomdpc_cli_err_" + std::to_string(::getpid()));
-  std::string cmd = std::string(IPOMDPC_BINARY) + " " + args + " 2>" + err_file;
-  Result r;
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::filesystem::remove(err_file);
-  return r;
-}
+using Result = ipomdpc::support::CliRun;
+using ipomdpc::support::Ipomdpc;
 
 TEST(Cli, CheckPrintsASummaryAndExitsZero) {
   Result r = Ipomdpc("check " + kBench + "tiger.95.POMDP");

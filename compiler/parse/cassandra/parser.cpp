@@ -756,17 +756,8 @@ class Parser {
     ir::ValidateOptions vo;
     vo.tolerance = opts_.tolerance;
     vo.renormalize_tolerance = opts_.renormalize ? std::max(opts_.renormalize_bound, opts_.tolerance) : 0.0;
-    diag::Sink local;
-    const bool ok = ir::Validate(m, vo, local, [&](const ir::RowRef& r) { return Locate(r); });
-    const diag::Diagnostic* first_error = nullptr;
-    for (const auto& d : local.diagnostics()) {
-      if (d.severity == diag::Severity::kError) {
-        if (!first_error) first_error = &d;
-      } else {
-        sink_.Report(d);
-      }
-    }
-    if (!ok || first_error) return first_error ? *first_error : diag::Error("the model is not valid");
+    if (auto error = ir::FirstValidationError(m, vo, sink_, [&](const ir::RowRef& r) { return Locate(r); }))
+      return std::move(*error);
     m.R = rewards_.Reduce(m.T, m.O);
     if (values_ == ir::Values::kCost) m.R = -m.R;
     for (int32_t a = 0; a < A_; ++a)

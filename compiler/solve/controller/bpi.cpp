@@ -7,16 +7,16 @@
 #include <set>
 #include <string>
 
-#include "policy/belief_update.hpp"
+#include "core/belief_update.hpp"
 #include "solve/controller/controller_common.hpp"
 #include "solve/controller/lp.hpp"
-#include "solve/progress.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::controller {
 
 namespace {
 
-using policy::StochasticController;
+using core::StochasticController;
 
 // Adds a deterministic node (action a, successors next) to c.
 void AddNode(StochasticController& c, int a, const std::vector<int>& next) {
@@ -126,7 +126,7 @@ NodeLp ImproveNode(const ir::Model& m, const Eigen::MatrixXd& V, const std::vect
 }
 
 // Beliefs reached from b0 by the rounded controller, breadth-first, at most `cap`.
-std::vector<Eigen::VectorXd> ReachableBeliefs(const ir::Model& m, const policy::PolicyGraph& g, int depth,
+std::vector<Eigen::VectorXd> ReachableBeliefs(const ir::Model& m, const core::PolicyGraph& g, int depth,
                                               size_t cap) {
   std::vector<Eigen::VectorXd> out{m.start};
   std::deque<std::tuple<int, Eigen::VectorXd, int>> q;
@@ -136,10 +136,10 @@ std::vector<Eigen::VectorXd> ReachableBeliefs(const ir::Model& m, const policy::
     q.pop_front();
     if (d >= depth) continue;
     const int a = g.action[n];
-    Eigen::VectorXd pred = policy::Predict(m, b, a);
+    Eigen::VectorXd pred = core::Predict(m, b, a);
     for (int z = 0; z < g.num_observations && out.size() < cap; ++z) {
       Eigen::VectorXd nb;
-      if (policy::Update(m, pred, a, z, &nb) > 0) {
+      if (core::Update(m, pred, a, z, &nb) > 0) {
         out.push_back(nb);
         q.emplace_back(g.Next(n, z), nb, d + 1);
       }
@@ -148,50 +148,184 @@ std::vector<Eigen::VectorXd> ReachableBeliefs(const ir::Model& m, const policy::
   return out;
 }
 
+// The initial controller: the best one-action self-loop at b0.
+diag::Expected<StochasticController> InitialController(const ir::Model& m, const core::EvaluateOptions& eval) {
+  const int A = m.num_actions(), Z = m.num_observations();
+  StochasticController c;
+  c.num_actions = A;
+  c.num_observations = Z;
+  double best = -std::numeric_limits<double>::infinity();
+  int best_a = 0;
+  for (int a = 0; a < A; ++a) {
+    core::PolicyGraph one;
+    one.num_observations = Z;
+    one.action = {a};
+    one.next.assign(Z, 0);
+    auto ev = core::Evaluate(m, one, eval);
+    if (!ev) return ev.take_error();
+    if (ev->value_at_start > best) {
+      best = ev->value_at_start;
+      best_a = a;
+    }
+  }
+  AddNode(c, best_a, std::vector<int>(Z, 0));
+  return c;
+}
+
+// One improvement sweep: every node's LP against the values V of c. `next` is c with each node
+// whose LP lifts it by more than `min_lift` replaced; the LPs' tangent beliefs seed the escape.
+struct Improvement {
+  StochasticController next;
+  std::vector<Eigen::VectorXd> tangents;
+  bool any = false;  ///< some node improved
+};
+
+Improvement ImproveNodes(const ir::Model& m, const StochasticController& c, const Eigen::MatrixXd& V,
+                         double min_lift, const StopControl& stop) {
+  const int A = m.num_actions(), Z = m.num_observations();
+  auto G = SuccessorValues(m, V);
+  Improvement out;
+  out.next = c;
+  for (int n = 0; n < c.num_nodes && !stop.ShouldStop(); ++n) {
+    NodeLp r = ImproveNode(m, V, G, n, stop);
+    if (!r.ok) continue;
+    out.tangents.push_back(r.tangent);
+    if (r.eps <= min_lift) continue;
+    out.any = true;
+    for (int a = 0; a < A; ++a) {
+      out.next.Psi(n, a) = r.psi[a];
+      for (int z = 0; z < Z; ++z)
+        for (int n2 = 0; n2 < c.num_nodes; ++n2)
+          out.next.Eta(n, a, z, n2) = r.eta[(static_cast<size_t>(a) * Z + z) * c.num_nodes + n2];
+    }
+  }
+  return out;
+}
+
+// Escape: the best deterministic one-step backups (through c's nodes, values `ev`) at the beliefs
+// reached from b0 by the rounded controller and at the tangent beliefs and their successors, those
+// gaining more than `min_gain` over c, distinct, best first; as many as half the nodes (at least
+// one, within the budget) are added to c. Returns how many were added (0: c has converged for its
+// size).
+int AddEscapeNodes(const ir::Model& m, StochasticController& c, const core::Evaluation& ev,
+                   const std::vector<Eigen::VectorXd>& tangents, double min_gain, int max_nodes,
+                   const BpiSchedule& schedule, const StopControl& stop) {
+  const int A = m.num_actions(), Z = m.num_observations();
+  auto G = SuccessorValues(m, ev.V);
+  std::vector<Eigen::VectorXd> beliefs =
+      ReachableBeliefs(m, Determinize(c), schedule.escape_depth, static_cast<size_t>(schedule.escape_beliefs));
+  // Polled: with many observations (search_and_safety: 1920) these backups take seconds.
+  for (const auto& t : tangents) {
+    if (stop.ShouldStop()) break;
+    beliefs.push_back(t);
+    for (int a = 0; a < A; ++a) {
+      Eigen::VectorXd pred = core::Predict(m, t, a);
+      for (int z = 0; z < Z; ++z) {
+        Eigen::VectorXd nb;
+        if (core::Update(m, pred, a, z, &nb) > 0) beliefs.push_back(nb);
+      }
+    }
+  }
+  struct Cand {
+    double gain;
+    int action;
+    std::vector<int> next;
+    bool operator<(const Cand& o) const {
+      if (gain != o.gain) return gain > o.gain;
+      if (action != o.action) return action < o.action;
+      return next < o.next;
+    }
+  };
+  std::vector<Cand> cands;
+  for (const auto& b : beliefs) {
+    if (stop.ShouldStop()) break;
+    Backup bk = BackupAt(m, G, b);
+    const double gain = bk.value - (ev.V * b).maxCoeff();
+    if (gain > min_gain) cands.push_back({gain, bk.action, bk.next});
+  }
+  std::sort(cands.begin(), cands.end());
+  std::set<std::pair<int, std::vector<int>>> added;
+  const int room = max_nodes - c.num_nodes;
+  const int want = std::max(1, std::min(room, (c.num_nodes + 1) / 2));
+  for (const auto& cd : cands) {
+    if (static_cast<int>(added.size()) >= want) break;
+    if (!added.insert({cd.action, cd.next}).second) continue;
+    AddNode(c, cd.action, cd.next);
+  }
+  return static_cast<int>(added.size());
+}
+
+// A controller whose every node is deterministic rounds to `g` exactly.
+bool RoundsTo(const StochasticController& c, const core::PolicyGraph& g) {
+  for (int n = 0; n < c.num_nodes; ++n) {
+    const int a = g.action[n];
+    if (c.Psi(n, a) != 1.0) return false;
+    for (int z = 0; z < c.num_observations; ++z)
+      if (c.Eta(n, a, z, g.next[static_cast<size_t>(n) * c.num_observations + z]) != 1.0) return false;
+  }
+  return true;
+}
+
+// The deterministic finish: c rounded, polished and grown to the budget (past the limit, only
+// rounded), and evaluated exactly. `evaluated` is c's last evaluation when still valid.
+diag::Expected<BpiResult> Finish(const ir::Model& m, const StochasticController& c,
+                                 std::optional<core::Evaluation> evaluated, int max_nodes,
+                                 const PolishSchedule& polish, const StopControl& stop) {
+  const core::EvaluateOptions eval = EvaluateUnder(stop);
+  BpiResult res;
+  if (!evaluated) {
+    auto ev = core::Evaluate(m, c, eval);
+    if (!ev) return ev.take_error();
+    evaluated = *ev;
+  }
+  res.stochastic = c;
+  res.stochastic.start = BestNodeAt(evaluated->V, m.start);
+  res.stochastic_value = evaluated->V.row(res.stochastic.start).dot(m.start);
+  const bool late = stop.ShouldStop();
+  if (late) {
+    // Past the limit (or Ctrl-C) already: the rounded controller as it is, evaluated once.
+    res.deterministic = Determinize(res.stochastic);
+  } else {
+    res.deterministic = Grow(m, Polish(m, Determinize(res.stochastic), stop, polish), max_nodes, stop, polish);
+  }
+  // A controller that is deterministic already rounds to itself: its values are known.
+  auto dev = late && RoundsTo(res.stochastic, res.deterministic) ? diag::Expected<core::Evaluation>(*evaluated)
+                                                                 : core::Evaluate(m, res.deterministic, eval);
+  if (!dev) return dev.take_error();
+  res.deterministic.start = BestNodeAt(dev->V, m.start);
+  res.deterministic.values.clear();
+  for (int n = 0; n < res.deterministic.num_nodes(); ++n)
+    res.deterministic.values.push_back(dev->V.row(n).transpose());
+  res.deterministic_value = dev->V.row(res.deterministic.start).dot(m.start);
+  return res;
+}
+
 }  // namespace
 
 diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, const StopControl& stop) {
-  const int A = m.num_actions(), Z = m.num_observations();
-  const int max_nodes = std::max(1, opts.max_nodes.value_or(16));
+  const ControllerOptions& co = opts.controller;
+  const BpiSchedule& schedule = co.bpi;
+  const int max_nodes = std::max(1, co.max_nodes.value_or(co.bpi_max_nodes));
   Progress progress(opts.progress);
   if (m.discount >= 1.0) return diag::Error("bpi needs a discount below 1");
   // Every evaluation polls the limit: on large models (search_and_safety, 1920 states) one costs
   // a sizeable share of a second, and past the limit it returns its bounded first pass.
-  policy::EvaluateOptions eval = EvaluateUnder(stop);
-  // Start: the best one-action self-loop at b0.
-  StochasticController c;
-  c.num_actions = A;
-  c.num_observations = Z;
-  {
-    double best = -std::numeric_limits<double>::infinity();
-    int best_a = 0;
-    for (int a = 0; a < A; ++a) {
-      policy::PolicyGraph one;
-      one.num_observations = Z;
-      one.action = {a};
-      one.next.assign(Z, 0);
-      auto ev = policy::Evaluate(m, one, eval);
-      if (!ev) return ev.take_error();
-      if (ev->value_at_start > best) {
-        best = ev->value_at_start;
-        best_a = a;
-      }
-    }
-    AddNode(c, best_a, std::vector<int>(Z, 0));
-  }
-  BpiResult res;
-  // With a time limit, BPI proper gets half of it; the deterministic finish (Polish, Grow) the rest.
+  auto initial = InitialController(m, EvaluateUnder(stop));
+  if (!initial) return initial.take_error();
+  StochasticController c = std::move(*initial);
+  // With a time limit, BPI proper gets its share of it; the deterministic finish (Polish, Grow)
+  // the rest.
   const double remaining = stop.Remaining();
-  StopControl bpi_stop = std::isfinite(remaining) ? StopControl(0.5 * remaining) : StopControl();
-  policy::EvaluateOptions bpi_eval = EvaluateUnder(bpi_stop);
+  StopControl bpi_stop = std::isfinite(remaining) ? StopControl(schedule.time_share * remaining) : StopControl();
+  const core::EvaluateOptions bpi_eval = EvaluateUnder(bpi_stop);
   double last_value = -std::numeric_limits<double>::infinity();
-  int stall = 0;
+  int stall = 0, iterations = 0;
   // The last evaluation of c, while c has not changed since (each one is an LU solve of |S| x
   // nodes unknowns, seconds on search_and_safety: not repeated after the loop when still valid).
-  std::optional<policy::Evaluation> evaluated;
-  for (int iter = 0; iter < 2000 && !bpi_stop.ShouldStop(); ++iter) {
-    res.iterations = iter + 1;
-    auto ev = policy::Evaluate(m, c, bpi_eval);
+  std::optional<core::Evaluation> evaluated;
+  for (int iter = 0; iter < schedule.max_iterations && !bpi_stop.ShouldStop(); ++iter) {
+    iterations = iter + 1;
+    auto ev = core::Evaluate(m, c, bpi_eval);
     if (!ev) return ev.take_error();
     evaluated = *ev;
     if (ev->error_bound > 0) break;  // cut by the limit: improving against bounds is pointless
@@ -203,115 +337,30 @@ diag::Expected<BpiResult> RunBpi(const ir::Model& m, const SolverOptions& opts, 
                     " nodes, value at b0 " + std::to_string(value) + ", " + std::to_string(stop.Elapsed()) +
                     " s");
     // Improve every node against the current values.
-    auto G = SuccessorValues(m, V);
-    std::vector<Eigen::VectorXd> tangents;
-    bool any = false;
-    StochasticController next = c;
-    for (int n = 0; n < c.num_nodes && !bpi_stop.ShouldStop(); ++n) {
-      NodeLp r = ImproveNode(m, V, G, n, bpi_stop);
-      if (!r.ok) continue;
-      tangents.push_back(r.tangent);
-      if (r.eps <= 1e-9 * scale) continue;
-      any = true;
-      for (int a = 0; a < A; ++a) {
-        next.Psi(n, a) = r.psi[a];
-        for (int z = 0; z < Z; ++z)
-          for (int n2 = 0; n2 < c.num_nodes; ++n2)
-            next.Eta(n, a, z, n2) = r.eta[(static_cast<size_t>(a) * Z + z) * c.num_nodes + n2];
-      }
-    }
-    const bool progressed = value > last_value + 1e-7 * scale;
+    Improvement improved = ImproveNodes(m, c, V, schedule.improve_tolerance * scale, bpi_stop);
+    const bool progressed = value > last_value + schedule.progress_tolerance * scale;
     stall = progressed ? 0 : stall + 1;
     last_value = std::max(last_value, value);
-    if (any && stall < 3) {
-      c = std::move(next);
+    if (improved.any && stall < schedule.stall_iterations) {
+      c = std::move(improved.next);
       evaluated.reset();
       continue;
     }
-    // Escape: add the best deterministic backups at tangent and reachable beliefs.
+    // Escape: new nodes where a one-step backup beats the controller.
     if (c.num_nodes >= max_nodes) break;
-    if (any) c = std::move(next);
-    auto ev2 = policy::Evaluate(m, c, bpi_eval);
+    if (improved.any) c = std::move(improved.next);
+    auto ev2 = core::Evaluate(m, c, bpi_eval);
     if (!ev2) return ev2.take_error();
     evaluated = *ev2;
     if (ev2->error_bound > 0) break;
-    auto G2 = SuccessorValues(m, ev2->V);
-    std::vector<Eigen::VectorXd> beliefs = ReachableBeliefs(m, Determinize(c), 4, 64);
-    // Polled: with many observations (search_and_safety: 1920) these backups take seconds.
-    for (const auto& t : tangents) {
-      if (bpi_stop.ShouldStop()) break;
-      beliefs.push_back(t);
-      for (int a = 0; a < A; ++a) {
-        Eigen::VectorXd pred = policy::Predict(m, t, a);
-        for (int z = 0; z < Z; ++z) {
-          Eigen::VectorXd nb;
-          if (policy::Update(m, pred, a, z, &nb) > 0) beliefs.push_back(nb);
-        }
-      }
-    }
-    struct Cand {
-      double gain;
-      int action;
-      std::vector<int> next;
-      bool operator<(const Cand& o) const {
-        if (gain != o.gain) return gain > o.gain;
-        if (action != o.action) return action < o.action;
-        return next < o.next;
-      }
-    };
-    std::vector<Cand> cands;
-    for (const auto& b : beliefs) {
-      if (bpi_stop.ShouldStop()) break;
-      Backup bk = BackupAt(m, G2, b);
-      const double gain = bk.value - (ev2->V * b).maxCoeff();
-      if (gain > 1e-7 * scale) cands.push_back({gain, bk.action, bk.next});
-    }
-    std::sort(cands.begin(), cands.end());
-    std::set<std::pair<int, std::vector<int>>> added;
-    const int room = max_nodes - c.num_nodes;
-    const int want = std::max(1, std::min(room, (c.num_nodes + 1) / 2));
-    for (const auto& cd : cands) {
-      if (static_cast<int>(added.size()) >= want) break;
-      if (!added.insert({cd.action, cd.next}).second) continue;
-      AddNode(c, cd.action, cd.next);
-    }
-    if (added.empty()) break;  // no belief where a new node helps: converged for this size
-    evaluated.reset();         // new nodes: c changed
+    if (AddEscapeNodes(m, c, *ev2, improved.tangents, schedule.escape_gain_tolerance * scale, max_nodes, schedule,
+                       bpi_stop) == 0)
+      break;  // no belief where a new node helps: converged for this size
+    evaluated.reset();  // new nodes: c changed
     stall = 0;
   }
-  if (!evaluated) {
-    auto ev = policy::Evaluate(m, c, eval);
-    if (!ev) return ev.take_error();
-    evaluated = *ev;
-  }
-  c.start = BestNodeAt(evaluated->V, m.start);
-  res.stochastic_value = evaluated->V.row(c.start).dot(m.start);
-  res.stochastic = c;
-  const bool late = stop.ShouldStop();
-  if (late) {
-    // Past the limit (or Ctrl-C) already: the rounded controller as it is, evaluated once.
-    res.deterministic = Determinize(c);
-  } else {
-    res.deterministic = Grow(m, Polish(m, Determinize(c), stop), max_nodes, stop);
-  }
-  // A controller that is deterministic already rounds to itself: its values are known.
-  auto deterministic = [&] {
-    for (int n = 0; n < c.num_nodes; ++n) {
-      const int a = res.deterministic.action[n];
-      if (c.Psi(n, a) != 1.0) return false;
-      for (int z = 0; z < Z; ++z)
-        if (c.Eta(n, a, z, res.deterministic.next[static_cast<size_t>(n) * Z + z]) != 1.0) return false;
-    }
-    return true;
-  };
-  auto dev = late && deterministic() ? diag::Expected<policy::Evaluation>(*evaluated)
-                                     : policy::Evaluate(m, res.deterministic, eval);
-  if (!dev) return dev.take_error();
-  res.deterministic.start = BestNodeAt(dev->V, m.start);
-  res.deterministic.values.clear();
-  for (int n = 0; n < res.deterministic.num_nodes(); ++n)
-    res.deterministic.values.push_back(dev->V.row(n).transpose());
-  res.deterministic_value = dev->V.row(res.deterministic.start).dot(m.start);
+  auto res = Finish(m, c, std::move(evaluated), max_nodes, co.polish, stop);
+  if (res) res->iterations = iterations;
   return res;
 }
 

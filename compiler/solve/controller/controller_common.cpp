@@ -3,7 +3,7 @@
 #include <deque>
 #include <limits>
 
-#include "policy/belief_update.hpp"
+#include "core/belief_update.hpp"
 
 namespace ipomdpc::solve::controller {
 
@@ -42,8 +42,8 @@ Backup BackupAt(const ir::Model& m, const std::vector<Eigen::MatrixXd>& G, const
   return best;
 }
 
-policy::PolicyGraph Determinize(const policy::StochasticController& c) {
-  policy::PolicyGraph g;
+core::PolicyGraph Determinize(const core::StochasticController& c) {
+  core::PolicyGraph g;
   g.num_observations = c.num_observations;
   g.start = c.start;
   for (int n = 0; n < c.num_nodes; ++n) {
@@ -72,7 +72,7 @@ int BestNodeAt(const Eigen::MatrixXd& V, const Eigen::VectorXd& b) {
 namespace {
 
 // The belief at which each node is first reached from b0 (breadth-first); empty when unreached.
-std::vector<Eigen::VectorXd> FirstBeliefs(const ir::Model& m, const policy::PolicyGraph& g) {
+std::vector<Eigen::VectorXd> FirstBeliefs(const ir::Model& m, const core::PolicyGraph& g) {
   std::vector<Eigen::VectorXd> bel(g.num_nodes());
   std::deque<int> q;
   bel[g.start] = m.start;
@@ -80,12 +80,12 @@ std::vector<Eigen::VectorXd> FirstBeliefs(const ir::Model& m, const policy::Poli
   while (!q.empty()) {
     int n = q.front();
     q.pop_front();
-    Eigen::VectorXd pred = policy::Predict(m, bel[n], g.action[n]);
+    Eigen::VectorXd pred = core::Predict(m, bel[n], g.action[n]);
     for (int z = 0; z < g.num_observations; ++z) {
       int nx = g.Next(n, z);
       if (bel[nx].size() != 0) continue;
       Eigen::VectorXd nb;
-      if (policy::Update(m, pred, g.action[n], z, &nb) > 0) {
+      if (core::Update(m, pred, g.action[n], z, &nb) > 0) {
         bel[nx] = nb;
         q.push_back(nx);
       }
@@ -96,15 +96,15 @@ std::vector<Eigen::VectorXd> FirstBeliefs(const ir::Model& m, const policy::Poli
 
 }  // namespace
 
-policy::PolicyGraph Polish(const ir::Model& m, policy::PolicyGraph g, const StopControl& stop,
-                           int max_rounds) {
-  const policy::EvaluateOptions eval = EvaluateUnder(stop);
-  auto ev = policy::Evaluate(m, g, eval);
+core::PolicyGraph Polish(const ir::Model& m, core::PolicyGraph g, const StopControl& stop,
+                         const PolishSchedule& schedule) {
+  const core::EvaluateOptions eval = EvaluateUnder(stop);
+  auto ev = core::Evaluate(m, g, eval);
   if (!ev || ev->error_bound > 0) return g;
   g.start = BestNodeAt(ev->V, m.start);
   double value = ev->V.row(g.start).dot(m.start);
   const double tol = 1e-10 * std::max(1.0, std::abs(value));
-  for (int round = 0; round < max_rounds && !stop.ShouldStop(); ++round) {
+  for (int round = 0; round < schedule.rounds && !stop.ShouldStop(); ++round) {
     bool improved = false;
     auto bel = FirstBeliefs(m, g);
     auto G = SuccessorValues(m, ev->V);
@@ -112,11 +112,11 @@ policy::PolicyGraph Polish(const ir::Model& m, policy::PolicyGraph g, const Stop
       if (bel[n].size() == 0) continue;
       Backup bk = BackupAt(m, G, bel[n]);
       if (bk.value <= ev->V.row(n).dot(bel[n]) + tol) continue;
-      policy::PolicyGraph trial = g;
+      core::PolicyGraph trial = g;
       trial.action[n] = bk.action;
       for (int z = 0; z < g.num_observations; ++z)
         trial.next[static_cast<size_t>(n) * g.num_observations + z] = bk.next[z];
-      auto tev = policy::Evaluate(m, trial, eval);
+      auto tev = core::Evaluate(m, trial, eval);
       if (!tev || tev->error_bound > 0) continue;
       trial.start = BestNodeAt(tev->V, m.start);
       double tv = tev->V.row(trial.start).dot(m.start);
@@ -137,17 +137,17 @@ policy::PolicyGraph Polish(const ir::Model& m, policy::PolicyGraph g, const Stop
 namespace {
 
 // Beliefs reached from b0 following g, breadth-first over (node, belief) pairs, at most `cap`.
-std::vector<Eigen::VectorXd> ReachedBeliefs(const ir::Model& m, const policy::PolicyGraph& g, size_t cap) {
+std::vector<Eigen::VectorXd> ReachedBeliefs(const ir::Model& m, const core::PolicyGraph& g, size_t cap) {
   std::vector<Eigen::VectorXd> out{m.start};
   std::deque<std::pair<int, size_t>> q{{g.start, 0}};
   while (!q.empty() && out.size() < cap) {
     auto [n, bi] = q.front();
     q.pop_front();
     const int a = g.action[n];
-    Eigen::VectorXd pred = policy::Predict(m, out[bi], a);
+    Eigen::VectorXd pred = core::Predict(m, out[bi], a);
     for (int z = 0; z < g.num_observations && out.size() < cap; ++z) {
       Eigen::VectorXd nb;
-      if (policy::Update(m, pred, a, z, &nb) > 0) {
+      if (core::Update(m, pred, a, z, &nb) > 0) {
         out.push_back(nb);
         q.emplace_back(g.Next(n, z), out.size() - 1);
       }
@@ -158,15 +158,16 @@ std::vector<Eigen::VectorXd> ReachedBeliefs(const ir::Model& m, const policy::Po
 
 }  // namespace
 
-policy::PolicyGraph Grow(const ir::Model& m, policy::PolicyGraph g, int max_nodes, const StopControl& stop) {
-  const policy::EvaluateOptions eval = EvaluateUnder(stop);
-  auto ev = policy::Evaluate(m, g, eval);
+core::PolicyGraph Grow(const ir::Model& m, core::PolicyGraph g, int max_nodes, const StopControl& stop,
+                       const PolishSchedule& schedule) {
+  const core::EvaluateOptions eval = EvaluateUnder(stop);
+  auto ev = core::Evaluate(m, g, eval);
   if (!ev || ev->error_bound > 0) return g;
   double value = ev->V.row(g.start).dot(m.start);
   while (g.num_nodes() < max_nodes && !stop.ShouldStop()) {
     const double tol = 1e-10 * std::max(1.0, std::abs(value));
     auto G = SuccessorValues(m, ev->V);
-    auto beliefs = ReachedBeliefs(m, g, 128);
+    auto beliefs = ReachedBeliefs(m, g, static_cast<size_t>(schedule.grow_beliefs));
     // Candidates by gain, best first (ties: belief order), distinct (action, successors).
     std::vector<std::pair<double, Backup>> cands;
     for (const auto& b : beliefs) {
@@ -178,12 +179,13 @@ policy::PolicyGraph Grow(const ir::Model& m, policy::PolicyGraph g, int max_node
     std::stable_sort(cands.begin(), cands.end(),
                      [](const auto& x, const auto& y) { return x.first > y.first; });
     bool grown = false;
-    for (size_t k = 0; k < cands.size() && k < 8 && !grown && !stop.ShouldStop(); ++k) {
-      policy::PolicyGraph trial = g;
+    for (size_t k = 0; k < cands.size() && k < static_cast<size_t>(schedule.grow_candidates) && !grown && !stop.ShouldStop();
+         ++k) {
+      core::PolicyGraph trial = g;
       trial.action.push_back(cands[k].second.action);
       for (int z = 0; z < g.num_observations; ++z) trial.next.push_back(cands[k].second.next[z]);
-      trial = Polish(m, trial, stop);
-      auto tev = policy::Evaluate(m, trial, eval);
+      trial = Polish(m, trial, stop, schedule);
+      auto tev = core::Evaluate(m, trial, eval);
       if (!tev || tev->error_bound > 0) continue;
       const double tv = tev->V.row(trial.start).dot(m.start);
       if (tv > value + tol) {
@@ -200,7 +202,7 @@ policy::PolicyGraph Grow(const ir::Model& m, policy::PolicyGraph g, int max_node
   return g;
 }
 
-ValueFunction ToValueFunction(const policy::PolicyGraph& g, const Eigen::MatrixXd& V) {
+ValueFunction ToValueFunction(const core::PolicyGraph& g, const Eigen::MatrixXd& V) {
   ValueFunction vf;
   vf.closed = true;
   for (int n = 0; n < g.num_nodes(); ++n) {

@@ -6,18 +6,17 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/evaluate.hpp"
+#include "core/policy_graph.hpp"
 #include "ir/model.hpp"
-#include "policy/evaluate.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/stop.hpp"
-#include "solve/value_function.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::controller {
 
 /// Evaluation options for work under `stop`: every evaluation polls it, and one cut by it returns
 /// its first pass's values with an error bound (Evaluation::error_bound > 0) instead of failing.
-inline policy::EvaluateOptions EvaluateUnder(const StopControl& stop) {
-  policy::EvaluateOptions eo;
+inline core::EvaluateOptions EvaluateUnder(const StopControl& stop) {
+  core::EvaluateOptions eo;
   eo.stop = &stop;
   eo.bound_when_cut = true;
   return eo;
@@ -35,24 +34,27 @@ struct Backup {
 Backup BackupAt(const ir::Model& m, const std::vector<Eigen::MatrixXd>& G, const Eigen::VectorXd& b);
 
 /// Most likely action per node and most likely successor for it per observation.
-policy::PolicyGraph Determinize(const policy::StochasticController& c);
+core::PolicyGraph Determinize(const core::StochasticController& c);
 
 /// Index of the node best at b0 (ties: lowest).
 int BestNodeAt(const Eigen::MatrixXd& V, const Eigen::VectorXd& b);
 
 /// Deterministic local search: each node reached from b0 is replaced by the best one-step backup
-/// at the belief where it is first reached, kept only when the graph's exact value at b0 rises.
-/// The start node is the node best at b0. Never lowers the value; stops on `stop`.
-policy::PolicyGraph Polish(const ir::Model& m, policy::PolicyGraph g, const StopControl& stop,
-                           int max_rounds = 30);
+/// at the belief where it is first reached, kept only when the graph's exact value at b0 rises,
+/// for at most schedule.rounds passes. The start node is the node best at b0. Never lowers the
+/// value; stops on `stop`.
+core::PolicyGraph Polish(const ir::Model& m, core::PolicyGraph g, const StopControl& stop,
+                         const PolishSchedule& schedule);
 
 /// Deterministic growth up to `max_nodes`: repeatedly adds the best one-step backup (over the
-/// current nodes) at the belief, among those reached from b0 (breadth-first, at most 128), where
-/// it gains most over the graph's value, then polishes; a new node is kept only when the exact
-/// value at b0 rises. Never lowers the value.
-policy::PolicyGraph Grow(const ir::Model& m, policy::PolicyGraph g, int max_nodes, const StopControl& stop);
+/// current nodes) at the belief, among those reached from b0 (breadth-first, at most
+/// schedule.grow_beliefs), where it gains most over the graph's value, then polishes; a new node
+/// (one of the schedule.grow_candidates best) is kept only when the exact value at b0 rises.
+/// Never lowers the value.
+core::PolicyGraph Grow(const ir::Model& m, core::PolicyGraph g, int max_nodes, const StopControl& stop,
+                       const PolishSchedule& schedule);
 
 /// A deterministic graph with its exact values as a closed value function (node i = vector i).
-ValueFunction ToValueFunction(const policy::PolicyGraph& g, const Eigen::MatrixXd& V);
+ValueFunction ToValueFunction(const core::PolicyGraph& g, const Eigen::MatrixXd& V);
 
 }  // namespace ipomdpc::solve::controller

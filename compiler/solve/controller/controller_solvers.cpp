@@ -8,8 +8,10 @@ namespace ipomdpc::solve {
 
 namespace {
 
-SolveResult Hand(const policy::PolicyGraph& g, double value, const std::string& name, int iterations,
-                 const StopControl& stop) {
+// A controller solver's result: its deterministic graph (with exact values) as it is and as a
+// closed value function (node i = vector i).
+SolveResult Hand(core::PolicyGraph g, double value, double stochastic_value, const std::string& name,
+                 int iterations, const StopControl& stop) {
   SolveResult r;
   Eigen::MatrixXd V(g.num_nodes(), g.values.empty() ? 0 : g.values[0].size());
   for (int n = 0; n < g.num_nodes(); ++n) V.row(n) = g.values[n].transpose();
@@ -23,6 +25,8 @@ SolveResult Hand(const policy::PolicyGraph& g, double value, const std::string& 
   r.stats.timed_out = stop.TimedOut();
   r.stats.lp_backend = name == "bpi" ? "clp" : "";
   r.stats.peak_vectors = g.num_nodes();
+  r.stats.stochastic_value = stochastic_value;
+  r.graph = std::move(g);
   return r;
 }
 
@@ -32,7 +36,8 @@ class BpiSolver final : public Solver {
   diag::Expected<SolveResult> operator()(const ir::Model& m, const StopControl& stop) override {
     auto r = controller::RunBpi(m, opts_, stop);
     if (!r) return r.take_error();
-    return Hand(r->deterministic, r->deterministic_value, "bpi", r->iterations, stop);
+    return Hand(std::move(r->deterministic), r->deterministic_value, r->stochastic_value, "bpi", r->iterations,
+                stop);
   }
 
  private:
@@ -43,15 +48,23 @@ class NlpSolver final : public Solver {
  public:
   explicit NlpSolver(SolverOptions o) : opts_(std::move(o)) {}
   diag::Expected<SolveResult> operator()(const ir::Model& m, const StopControl& stop) override {
-    // Restart 0 starts near bounded policy iteration's controller of the same size; the other
-    // restarts start near random deterministic controllers (see nlp_controller.hpp).
+    // Restart 0 starts near bounded policy iteration's controller of the same size (the one
+    // given, or a BPI run's); the other restarts near belief-grounded and random deterministic
+    // controllers (see nlp_controller.hpp).
     SolverOptions bo = opts_;
-    bo.max_nodes = opts_.max_nodes.value_or(4);
-    auto warm = controller::RunBpi(m, bo, stop);
-    if (!warm) return warm.take_error();
-    auto r = controller::RunNlp(m, bo, stop, 5, &warm->deterministic);
+    bo.controller.max_nodes = opts_.controller.max_nodes.value_or(opts_.controller.nlp_max_nodes);
+    std::shared_ptr<const core::PolicyGraph> warm = opts_.controller.warm_start;
+    if (!warm) {
+      auto bpi = controller::RunBpi(m, bo, stop);
+      if (!bpi) return bpi.take_error();
+      warm = std::make_shared<const core::PolicyGraph>(std::move(bpi->deterministic));
+    }
+    auto r = controller::RunNlp(m, bo, stop, warm.get());
     if (!r) return r.take_error();
-    return Hand(r->deterministic, r->deterministic_value, "nlp", r->restarts, stop);
+    SolveResult out = Hand(std::move(r->deterministic), r->deterministic_value, r->stochastic_value, "nlp",
+                           r->restarts, stop);
+    out.stats.from_warm_start = r->from_warm_start;
+    return out;
   }
 
  private:

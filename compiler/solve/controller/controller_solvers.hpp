@@ -1,9 +1,11 @@
 #pragma once
-// Controller solvers: `--solver bpi` (bounded policy iteration, --max-nodes N, default 16) and
-// `--solver nlp` (fixed-size controller optimization with Ipopt, --max-nodes N, default 4; its
-// first restart starts near BPI's controller of that size, the others near random ones). Their value
-// function is the deterministic controller they found, closed (successors index the same set),
-// with its exact values; stats.lower is its certified value at the start belief.
+// Controller solvers: `--solver bpi` (bounded policy iteration, --max-nodes N, default
+// ControllerOptions::bpi_max_nodes) and `--solver nlp` (fixed-size controller optimization with
+// Ipopt, default ControllerOptions::nlp_max_nodes nodes; its first restart starts near BPI's
+// controller of that size, the others near belief-grounded and random ones). Their result is the
+// deterministic controller they found (SolveResult::graph, with its exact values), also as a
+// closed value function (successors index the same set); stats.lower is its value at the start
+// belief.
 
 #include "solve/solver.hpp"
 

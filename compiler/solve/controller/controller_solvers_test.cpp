@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "policy/evaluate.hpp"
+#include "core/evaluate.hpp"
 #include "policy/extract.hpp"
 #include "policy/minimize.hpp"
-#include "policy/test_models.hpp"
+#include "support/models.hpp"
 #include "solve/controller/bpi.hpp"
 #include "solve/controller/nlp_controller.hpp"
 
@@ -18,9 +18,9 @@ constexpr double kTigerExact = 19.371368;
 constexpr double kTigerUpper = 19.3721;
 
 TEST(Bpi, TigerImprovesAndStaysBelowTheUpperBound) {
-  auto m = policy::testing::Tiger95();
+  auto m = support::Tiger95();
   SolverOptions o;
-  o.max_nodes = 8;
+  o.controller.max_nodes = 8;
   o.progress = true;
   StopControl stop(30.0);
   auto r = controller::RunBpi(m, o, stop);
@@ -32,7 +32,7 @@ TEST(Bpi, TigerImprovesAndStaysBelowTheUpperBound) {
   EXPECT_LE(r->deterministic.num_nodes(), 8);
   // Better than always listening (-20), the best one-node controller.
   EXPECT_GT(r->deterministic_value, -20.0 + 1.0);
-  auto ev = policy::Evaluate(m, r->deterministic);
+  auto ev = core::Evaluate(m, r->deterministic);
   ASSERT_TRUE(ev.ok());
   EXPECT_NEAR(ev->value_at_start, r->deterministic_value, 1e-9);
 }
@@ -40,17 +40,18 @@ TEST(Bpi, TigerImprovesAndStaysBelowTheUpperBound) {
 // Without a warm start (belief-grounded and purely random starts, alternating): below the bound,
 // never below the best one-node controller.
 TEST(Nlp, RestartsWithoutWarmStartStayBelowTheUpperBound) {
-  auto m = policy::testing::Tiger95();
+  auto m = support::Tiger95();
   SolverOptions o;
-  o.max_nodes = 5;
+  o.controller.max_nodes = 5;
+  o.controller.nlp.restarts = 4;
   o.seed = 3;
   StopControl stop(60.0);
-  auto r = controller::RunNlp(m, o, stop, 4);
+  auto r = controller::RunNlp(m, o, stop);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_LE(r->stochastic_value, kTigerUpper);
   EXPECT_LE(r->deterministic_value, kTigerUpper);
   EXPECT_GE(r->deterministic_value, -20.0 - 1e-9);  // at least as good as its rounding of a local optimum
-  auto ev = policy::Evaluate(m, r->deterministic);
+  auto ev = core::Evaluate(m, r->deterministic);
   ASSERT_TRUE(ev.ok());
   EXPECT_NEAR(ev->value_at_start, r->deterministic_value, 1e-9);
 }
@@ -59,21 +60,22 @@ TEST(Nlp, RestartsWithoutWarmStartStayBelowTheUpperBound) {
 // reach the exact value within 1% on tiger.95 (bench/policy/nlp_restarts: 9 of 10 seeds for the
 // belief-grounded start, 0 of 10 for the purely random one). Seeds 1-3 are checked.
 TEST(Nlp, BeliefGroundedRestartsReachTheExactValueWithoutAWarmStart) {
-  auto m = policy::testing::Tiger95();
+  auto m = support::Tiger95();
   for (uint64_t seed : {1, 2, 3}) {
     SCOPED_TRACE(seed);
     SolverOptions o;
-    o.max_nodes = 8;
+    o.controller.max_nodes = 8;
+    o.controller.nlp.restarts = 2;
     o.seed = seed;
     StopControl stop(60.0);
-    auto r = controller::RunNlp(m, o, stop, 2);
+    auto r = controller::RunNlp(m, o, stop);
     ASSERT_TRUE(r.ok()) << r.error().message;
     ASSERT_EQ(r->log.size(), 2u);
     EXPECT_EQ(r->log[0].kind, "belief");
     EXPECT_EQ(r->log[1].kind, "random");
     EXPECT_LE(r->deterministic_value, kTigerUpper);
     EXPECT_GE(r->deterministic_value, kTigerExact - 0.01 * std::abs(kTigerExact));
-    auto ev = policy::Evaluate(m, r->deterministic);
+    auto ev = core::Evaluate(m, r->deterministic);
     ASSERT_TRUE(ev.ok());
     EXPECT_NEAR(ev->value_at_start, r->deterministic_value, 1e-9);
   }
@@ -81,10 +83,10 @@ TEST(Nlp, BeliefGroundedRestartsReachTheExactValueWithoutAWarmStart) {
 
 // The `nlp` solver (first restart near BPI's controller) with enough nodes: within 1% of exact.
 TEST(Nlp, SolverWithEnoughNodesReachesTheExactValueWithinOnePercent) {
-  auto m = policy::testing::Tiger95();
+  auto m = support::Tiger95();
   SolverOptions o;
   o.solver = "nlp";
-  o.max_nodes = 8;
+  o.controller.max_nodes = 8;
   auto s = MakeSolver(o);
   ASSERT_TRUE(s.ok());
   StopControl stop(60.0);
@@ -96,10 +98,10 @@ TEST(Nlp, SolverWithEnoughNodesReachesTheExactValueWithinOnePercent) {
 }
 
 TEST(ControllerSolvers, RegisteredAndHandOverAClosedGraph) {
-  auto m = policy::testing::Tiger95();
+  auto m = support::Tiger95();
   SolverOptions o;
   o.solver = "bpi";
-  o.max_nodes = 4;
+  o.controller.max_nodes = 4;
   auto s = MakeSolver(o);
   ASSERT_TRUE(s.ok()) << s.error().message;
   StopControl stop(30.0);
@@ -114,6 +116,17 @@ TEST(ControllerSolvers, RegisteredAndHandOverAClosedGraph) {
   ASSERT_TRUE(r->stats.lower.has_value());
   EXPECT_NEAR(rep.certified_value, *r->stats.lower, 1e-7);
   EXPECT_LE(policy::Minimize(*g).num_nodes(), 4);
+  // The graph handed over as it is extracts to the same graph as its closed value function.
+  ASSERT_TRUE(r->graph.has_value());
+  policy::ExtractReport graph_rep;
+  auto from_graph = policy::Extract(m, *r->graph, &graph_rep);
+  ASSERT_TRUE(from_graph.ok()) << from_graph.error().message;
+  EXPECT_EQ(from_graph->start, g->start);
+  EXPECT_EQ(from_graph->action, g->action);
+  EXPECT_EQ(from_graph->next, g->next);
+  ASSERT_EQ(from_graph->values.size(), g->values.size());
+  for (size_t n = 0; n < g->values.size(); ++n) EXPECT_EQ(from_graph->values[n], g->values[n]) << n;
+  EXPECT_EQ(graph_rep.certified_value, rep.certified_value);
 }
 
 }  // namespace

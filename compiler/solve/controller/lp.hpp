@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "solve/stop.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::controller {
 

@@ -6,7 +6,7 @@
 //                 + gamma sum_a sum_s' T(s,a,s') sum_z O(s',a,z) sum_q' w(q,a,z,q') V(q',s')
 //        sum_a psi(q,a) = 1,  sum_q' w(q,a,z,q') = psi(q,a),  psi, w in [0, 1]
 // with w(q,a,z,q') = P(a, q' | q, z). Solved with Ipopt (TNLP interface, exact sparse Jacobian
-// and Hessian; Ipopt's headers only in nlp_controller.cpp) from several random starts (seeds from
+// and Hessian; Ipopt's headers only in nlp_problem.cpp) from several random starts (seeds from
 // the root seed; restart 0 may start near a given controller); each local optimum is rounded to a
 // deterministic controller of the same size, improved monotonically and evaluated exactly; the best certified
 // one is returned.
@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "core/evaluate.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/evaluate.hpp"
 #include "solve/solver.hpp"
 
 namespace ipomdpc::solve::controller {
@@ -38,19 +38,24 @@ struct NlpRestart {
 };
 
 struct NlpResult {
-  policy::StochasticController stochastic;  ///< best local optimum (by exact value at b0)
+  core::StochasticController stochastic;  ///< best local optimum (by exact value at b0)
   double stochastic_value = 0;
-  policy::PolicyGraph deterministic;  ///< values = exact V
+  core::PolicyGraph deterministic;  ///< values = exact V
   double deterministic_value = 0;
   int restarts = 0;
   bool from_warm_start = false;  ///< no NLP optimum beat the (polished) warm start
   std::vector<NlpRestart> log;   ///< every restart that returned a solution, in order
 };
 
-/// opts.max_nodes (default 4) nodes; opts.seed the root seed; `restarts` starts unless time runs
-/// out, each near a random deterministic controller; restart 0 near `warm_start` when given
-/// (e.g. bounded policy iteration's result, at most max_nodes nodes).
+/// opts.controller.max_nodes nodes (default opts.controller.nlp_max_nodes); opts.seed the root
+/// seed; opts.controller.nlp.restarts starts unless time runs out; restart 0 near `warm_start`
+/// when given (e.g. bounded policy iteration's result, at most max_nodes nodes).
+///
+/// In steps, per restart: the start (the warm start with its start node first, a belief-grounded
+/// or a random controller), its exact evaluation and Ipopt from there (nlp_problem.hpp: the
+/// variable layout and Ipopt's configuration), the optimum back to a controller, rounded and
+/// polished; then the warm start itself competes.
 diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, const StopControl& stop,
-                                 int restarts = 5, const policy::PolicyGraph* warm_start = nullptr);
+                                 const core::PolicyGraph* warm_start = nullptr);
 
 }  // namespace ipomdpc::solve::controller

@@ -17,20 +17,15 @@ add_library(ipomdpc_solve_exact STATIC
   exact_solvers.cpp
 )
 target_link_libraries(ipomdpc_solve_exact
-  PUBLIC ipomdpc_solve_core
+  PUBLIC ipomdpc_core
   PRIVATE ipomdpc_lp_exact PkgConfig::CLP fmt::fmt Threads::Threads ipomdpc_warnings)
 
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_exact_test SOURCES
     prune_test.cpp
     exact_solvers_test.cpp
-    LIBS ipomdpc_solve ipomdpc_solve_exact)
-  if(TARGET ipomdpc_parse_cassandra)
-    ipomdpc_add_test(solve_exact_benchmarks_test SOURCES exact_benchmarks_test.cpp backup_test.cpp
-      LIBS ipomdpc_solve ipomdpc_parse_cassandra)
-  endif()
-  if(TARGET ipomdpc_sema)
-    ipomdpc_add_test(solve_exact_victim_search_test SOURCES victim_search_test.cpp
-      LIBS ipomdpc_solve ipomdpc_sema)
-  endif()
+    LIBS ipomdpc_solve ipomdpc_solve_exact ipomdpc_test_support)
+  ipomdpc_add_test(solve_exact_benchmarks_test SOURCES exact_benchmarks_test.cpp backup_test.cpp
+    LIBS ipomdpc_solve ipomdpc_test_support)
+  ipomdpc_add_test(solve_exact_victim_search_test SOURCES victim_search_test.cpp LIBS ipomdpc_solve ipomdpc_test_support)
 endif()

@@ -20,7 +20,7 @@
 #include "solve/exact/dominance_lp.hpp"
 #include "solve/exact/prune.hpp"
 #include "solve/exact/worker_pool.hpp"
-#include "solve/stop.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::exact {
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <string>
 
-#include "parse/cassandra/parser.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve::exact {
 namespace {
@@ -15,9 +15,9 @@ namespace {
 TEST(Projection, SparseStorageGivesTheDenseProducts) {
   for (const char* name : {"tiger.95.POMDP", "hallway.POMDP", "shuttle.95.POMDP"}) {
     SCOPED_TRACE(name);
-    diag::Sink sink;
-    auto m = parse::ParseCassandraFile(std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/" + name, {}, sink);
-    ASSERT_TRUE(m) << m.error().message;
+    const ir::Model model = support::LoadModel(name);
+    ASSERT_GT(model.num_states(), 0);
+    const ir::Model* m = &model;
     const Projection dense(*m), sparse(*m, /*dense_bytes=*/0);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-10, 10);

@@ -10,23 +10,16 @@
 #include <fstream>
 #include <sstream>
 
-#include "parse/cassandra/parser.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve {
 namespace {
 
-ir::Model Load(const std::string& name) {
-  diag::Sink sink;
-  auto m = parse::ParseCassandraFile(std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/" + name, {}, sink);
-  EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.error().message);
-  return m.ok() ? std::move(*m) : ir::Model{};
-}
-
 SolveResult Solve(const ir::Model& m, const std::string& solver) {
   SolverOptions o;
   o.solver = solver;
-  o.lp = "dense";
+  o.exact.lp = "dense";
   auto s = MakeSolver(o);
   StopControl stop(120.0);
   auto r = (**s)(m, stop);
@@ -57,7 +50,7 @@ class BenchmarkTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BenchmarkTest, IncpruneAndWitnessReproduceTheExactValue) {
   const Case& c = GetParam();
-  ir::Model m = Load(c.file);
+  ir::Model m = support::LoadModel(c.file);
   SolveResult inc = Solve(m, "incprune");
   ASSERT_TRUE(inc.stats.converged) << c.file;
   EXPECT_NEAR(inc.value_function.ValueAt(m.start), c.value, 1e-6) << c.file;
@@ -84,7 +77,7 @@ TEST(PomdpSolve, SameValueAsPomdpSolveWhenAvailable) {
     std::string cmd = std::string(bin) + " -pomdp " + model + " -method incprune -o " + prefix + " > /dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::ifstream in(prefix + ".alpha");
-    ir::Model m = Load(f);
+    ir::Model m = support::LoadModel(f);
     double best = -1e300;
     std::string line;
     while (std::getline(in, line)) {

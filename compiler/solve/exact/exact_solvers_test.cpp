@@ -4,7 +4,7 @@
 
 #include <map>
 
-#include "solve/exact/test_models.hpp"
+#include "support/models.hpp"
 #include "solve/exact/value_iteration.hpp"
 
 namespace ipomdpc::solve {
@@ -26,8 +26,8 @@ const SolveResult& ConvergedTiger(const std::string& solver) {
   auto it = cache.find(solver);
   if (it == cache.end()) {
     SolverOptions o;
-    o.lp = "dense";  // the fast back end; CLP and CGAL are checked against it below
-    it = cache.emplace(solver, Solve(exact::testing::Tiger(), solver, o)).first;
+    o.exact.lp = "dense";  // the fast back end; CLP and CGAL are checked against it below
+    it = cache.emplace(solver, Solve(support::Tiger95(), solver, o)).first;
   }
   return it->second;
 }
@@ -57,7 +57,7 @@ TEST(ExactSolvers, Registered) {
 class TigerTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TigerTest, ConvergesToTheKnownValue) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   const SolveResult& r = ConvergedTiger(GetParam());
   EXPECT_TRUE(r.stats.converged);
   EXPECT_NEAR(r.value_function.ValueAt(m.start), 19.371368, 1e-6);
@@ -73,7 +73,7 @@ TEST_P(TigerTest, ConvergesToTheKnownValue) {
 }
 
 TEST_P(TigerTest, PolicyListensUntilConfidentThenOpensTheOtherDoor) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   const SolveResult& r = ConvergedTiger(GetParam());
   const auto& vf = r.value_function;
   auto action_at = [&](double p_left) {
@@ -109,15 +109,15 @@ TEST(ExactSolvers, SameValueFunctionFromEveryAlgorithm) {
 }
 
 TEST(ExactSolvers, AutoLpPicksTheDenseBackEndForSmallModels) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   SolveResult r = Solve(m, "incprune");  // default: --lp auto
   EXPECT_EQ(r.stats.lp_backend, "dense");
 }
 
 TEST(ExactSolvers, ClpBackendGivesTheSameConvergedSolution) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   SolverOptions opts;
-  opts.lp = "clp";
+  opts.exact.lp = "clp";
   SolveResult r = Solve(m, "incprune", opts);
   EXPECT_EQ(r.stats.lp_backend, "clp");
   EXPECT_TRUE(r.stats.converged);
@@ -126,7 +126,7 @@ TEST(ExactSolvers, ClpBackendGivesTheSameConvergedSolution) {
 }
 
 TEST(ExactSolvers, HorizonOneIsTheBestImmediateReward) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   SolverOptions o;
   o.horizon = 1;
   SolveResult r = Solve(m, "incprune", o);
@@ -137,9 +137,9 @@ TEST(ExactSolvers, HorizonOneIsTheBestImmediateReward) {
 }
 
 TEST(ExactSolvers, DeterministicAcrossThreadCounts) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   SolverOptions one, two;
-  one.lp = two.lp = "dense";
+  one.exact.lp = two.exact.lp = "dense";
   one.threads = 1;
   two.threads = 2;
   one.horizon = two.horizon = 30;  // the largest sets (~100 vectors) occur around here
@@ -157,10 +157,10 @@ TEST(ExactSolvers, DeterministicAcrossThreadCounts) {
 }
 
 TEST(ExactSolvers, ExactLpBackendAgreesWithClp) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   SolverOptions clp, ex;
   clp.horizon = ex.horizon = 8;
-  ex.lp = "exact";
+  ex.exact.lp = "exact";
   for (const char* s : {"incprune", "witness"}) {
     SolveResult a = Solve(m, s, clp), b = Solve(m, s, ex);
     EXPECT_EQ(b.stats.lp_backend, "exact");
@@ -170,7 +170,7 @@ TEST(ExactSolvers, ExactLpBackendAgreesWithClp) {
 }
 
 TEST(ExactSolvers, TimeLimitReturnsTheLastCompleteEpoch) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   SolverOptions o;
   o.time_limit = 0.0;
   SolveResult r = Solve(m, "incprune", o);
@@ -181,7 +181,7 @@ TEST(ExactSolvers, TimeLimitReturnsTheLastCompleteEpoch) {
 }
 
 TEST(ExactSolvers, UndiscountedWithoutHorizonIsAnError) {
-  ir::Model m = exact::testing::Tiger();
+  ir::Model m = support::Tiger95();
   m.discount = 1.0;
   SolverOptions o;
   o.solver = "incprune";

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "solve/exact/dominance_lp.hpp"
-#include "solve/stop.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::exact {
 

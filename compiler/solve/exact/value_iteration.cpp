@@ -6,7 +6,7 @@
 #include <limits>
 #include <thread>
 
-#include "solve/progress.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::exact {
 
@@ -78,27 +78,27 @@ diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOp
     return diag::Error("model '" + m.name +
                        "' is undiscounted (discount 1): exact value iteration needs --horizon N");
   if (horizon && *horizon < 0) return diag::Error("--horizon must be >= 0");
-  if (opts.epsilon <= 0.0 && !horizon) return diag::Error("--epsilon must be > 0");
+  if (opts.exact.epsilon <= 0.0 && !horizon) return diag::Error("--epsilon must be > 0");
 
   Projection model(m);
   BackupContext ctx;
   ctx.model = &model;
-  ctx.tolerance = opts.prune_tolerance;
+  ctx.tolerance = opts.exact.prune_tolerance;
   // "auto": the dense simplex while its O(k |S|) pivots are cheap, CLP beyond (docs/solvers.md).
-  const std::string lp_name = opts.lp == "auto" ? (model.S <= kDenseLpMaxStates ? "dense" : "clp") : opts.lp;
+  const std::string lp_name = opts.exact.lp == "auto" ? (model.S <= kDenseLpMaxStates ? "dense" : "clp") : opts.exact.lp;
   ctx.lp_backend = lp_name;
   ctx.threads = opts.threads > 0 ? opts.threads
                                  : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   ctx.stop = &stop;
   for (int w = 0; w < ctx.threads; ++w) {
     auto lp = MakeDominanceLp(lp_name);
-    if (!lp) return diag::Error("unknown LP back end '" + opts.lp + "' (known: auto, clp, dense, exact)");
+    if (!lp) return diag::Error("unknown LP back end '" + opts.exact.lp + "' (known: auto, clp, dense, exact)");
     ctx.lp_pool.push_back(std::move(lp));
   }
   if (ctx.threads >= 2) ctx.workers = std::make_unique<WorkerPool>(2);
 
   const double threshold =
-      m.discount < 1.0 ? opts.epsilon * (1.0 - m.discount) / (2.0 * m.discount) : 0.0;
+      m.discount < 1.0 ? opts.exact.epsilon * (1.0 - m.discount) / (2.0 * m.discount) : 0.0;
   Progress progress(opts.progress);
 
   VectorSet cur;  // V_0 = {0}
@@ -113,7 +113,7 @@ diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOp
   SolveStats& st = result.stats;
   st.solver = opts.solver;
   st.lp_backend = lp_name;
-  st.prune_tolerance = opts.prune_tolerance;
+  st.prune_tolerance = opts.exact.prune_tolerance;
   st.peak_vectors = 1;
   st.bellman_residual = std::numeric_limits<double>::infinity();
   int epoch = 0;

@@ -5,19 +5,19 @@
 
 #include <gtest/gtest.h>
 
-#include "sema/lower.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve {
 namespace {
 
 TEST(VictimSearch, SeizesWhenTheOperatorExploitsAnExhaustedArea) {
-  diag::Sink sink;
-  auto m = sema::LoadIpomdpFile(std::string(IPOMDPC_SOURCE_DIR) + "/models/victim_search.ipomdp", {}, sink);
-  ASSERT_TRUE(m.ok()) << m.error().message;
+  const ir::Model model = support::LoadModel("victim_search.ipomdp");
+  ASSERT_GT(model.num_states(), 0);
+  const ir::Model* m = &model;
   SolverOptions o;
   o.solver = "incprune";
-  o.lp = "dense";
+  o.exact.lp = "dense";
   auto s = MakeSolver(o);
   ASSERT_TRUE(s.ok());
   StopControl stop(120.0);

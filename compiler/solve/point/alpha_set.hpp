@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "solve/point/belief.hpp"
-#include "solve/value_function.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::point {
 

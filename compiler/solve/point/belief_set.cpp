@@ -12,7 +12,7 @@ namespace ipomdpc::solve::point {
 
 BeliefSetState::BeliefSetState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : pm_(m), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
-      observer_(opts.observer) {
+      observer_(opts.point.observer) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   Add(SparseBelief::FromDense(m.start));
 }

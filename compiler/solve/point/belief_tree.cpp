@@ -23,10 +23,10 @@ SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const St
     : m_(m),
       pm_(m),
       stop_(stop),
-      precision_(opts.precision),
+      precision_(opts.point.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),
       progress_(opts.progress),
-      observer_(opts.observer) {
+      observer_(opts.point.observer) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   NodeFor(SparseBelief::FromDense(m.start), 0);
 }

@@ -13,9 +13,7 @@
 #include "solve/point/alpha_set.hpp"
 #include "solve/point/belief.hpp"
 #include "solve/point/sawtooth.hpp"
-#include "solve/progress.hpp"
 #include "solve/solver.hpp"
-#include "solve/stop.hpp"
 
 namespace ipomdpc::solve::point {
 

@@ -12,7 +12,7 @@
 
 #include "ir/model.hpp"
 #include "solve/point/belief.hpp"
-#include "solve/stop.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::solve::point {
 

@@ -58,12 +58,12 @@ diag::Expected<SolveResult> Hsvi2::operator()(const ir::Model& m, const StopCont
   bool converged = false;
   while (true) {
     double gap = st.Upper(st.root()) - st.Lower(st.root());
-    if (gap <= opts_.precision) {
+    if (gap <= opts_.point.precision) {
       converged = true;
       break;
     }
     if (stop.ShouldStop()) break;
-    search.Explore(st.root(), 0, TrialEpsilon(gap, opts_.precision, trials));
+    search.Explore(st.root(), 0, TrialEpsilon(gap, opts_.point.precision, trials));
     ++trials;
     st.ReportProgress("hsvi2");
   }

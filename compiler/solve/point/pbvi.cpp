@@ -51,10 +51,10 @@ diag::Expected<SolveResult> Pbvi::operator()(const ir::Model& m, const StopContr
         st.ReportProgress("pbvi");
       }
       ++sweeps;
-      if (gap() <= opts_.precision) break;
-      if (change <= opts_.precision * (1 - st.pm().discount())) break;
+      if (gap() <= opts_.point.precision) break;
+      if (change <= opts_.point.precision * (1 - st.pm().discount())) break;
     }
-    if (gap() <= opts_.precision) {
+    if (gap() <= opts_.point.precision) {
       converged = true;
       break;
     }

@@ -55,7 +55,7 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
   bool converged = false;
   auto gap = [&] { return st.Upper(0) - st.Lower(0); };
   while (!stop.ShouldStop()) {
-    if (gap() <= opts_.precision) {
+    if (gap() <= opts_.point.precision) {
       converged = true;
       break;
     }
@@ -66,7 +66,7 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
     std::vector<int> unimproved(n);
     for (int i = 0; i < n; ++i) unimproved[i] = i;
     double improvement = 0;
-    const double settled = opts_.precision * (1 - st.pm().discount());
+    const double settled = opts_.point.precision * (1 - st.pm().discount());
     while (!unimproved.empty() && !stop.ShouldStop()) {
       int pick = rng.Below(static_cast<int>(unimproved.size()));
       int i = unimproved[pick];

@@ -9,38 +9,18 @@
 
 #include <string>
 
-#include "parse/cassandra/parser.hpp"
 #include "policy/simulate.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
+#include "support/sanitizer.hpp"
 
 namespace ipomdpc::solve {
 namespace {
 
-ir::Model Load(const std::string& file) {
-  diag::Sink sink;
-  auto m = parse::ParseCassandraFile(std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/" + file, {}, sink);
-  EXPECT_TRUE(m.ok()) << file;
-  return m.ok() ? *m : ir::Model{};
-}
-
-// Sanitized builds (scripts/sanitize: clang ASan+UBSan at -O1) run the solvers about 5x slower,
-// so a check of what a solver reaches within a time budget gets that much more time there.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kSlowdown = 5.0;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr double kSlowdown = 5.0;
-#else
-constexpr double kSlowdown = 1.0;
-#endif
-#else
-constexpr double kSlowdown = 1.0;
-#endif
-
 SolveResult SolveWith(const ir::Model& m, const std::string& solver, double seconds, double precision) {
   SolverOptions opts;
   opts.solver = solver;
-  opts.precision = precision;
+  opts.point.precision = precision;
   opts.time_limit = seconds;
   auto s = MakeSolver(opts);
   EXPECT_TRUE(s.ok());
@@ -67,7 +47,7 @@ TEST_P(Exact, BoundsBracketTheExactValue) {
   const bool searches = solver == "hsvi2" || solver == "sarsop";
   for (const Case& c : kExact) {
     SCOPED_TRACE(c.file);
-    ir::Model m = Load(c.file);
+    ir::Model m = support::LoadModel(c.file);
     const bool network = std::string(c.file) == "network.POMDP";
     SolveResult r = SolveWith(m, solver, searches ? (network ? 2.0 : 20.0) : 0.5, 1e-3);
     ASSERT_TRUE(r.stats.lower && r.stats.upper);
@@ -87,7 +67,7 @@ TEST_P(Exact, BoundsBracketTheExactValue) {
 INSTANTIATE_TEST_SUITE_P(Point, Exact, ::testing::Values("pbvi", "perseus", "hsvi2", "sarsop"));
 
 TEST(RockSample44, LowerWithinOnePercentOfUpperNearPublished) {
-  ir::Model m = Load("RockSample_4_4.pomdp");
+  ir::Model m = support::LoadModel("RockSample_4_4.pomdp");
   ASSERT_EQ(m.num_states(), 257);
   for (const char* solver : {"hsvi2", "sarsop"}) {
     SCOPED_TRACE(solver);
@@ -104,14 +84,14 @@ TEST(RockSample44, BeliefSetSolversLeaveTheBlindBound) {
   // and within 10% of the value HSVI2 certifies (gap <= 1e-3). Perseus used to end each stage
   // after one backup and stayed at exactly 8.57 for > 8 s (its lower reaches 16.8-17.9 by 0.6 s
   // over seeds 1-7 now; 10% leaves room for the random belief set).
-  ir::Model m = Load("RockSample_4_4.pomdp");
+  ir::Model m = support::LoadModel("RockSample_4_4.pomdp");
   ASSERT_EQ(m.num_states(), 257);
   SolveResult exact = SolveWith(m, "hsvi2", 20.0, 1e-3);
   ASSERT_TRUE(exact.stats.converged);
   const double v = *exact.stats.lower;
   for (const char* solver : {"pbvi", "perseus"}) {
     SCOPED_TRACE(solver);
-    SolveResult r = SolveWith(m, solver, 2.0 * kSlowdown, 1e-3);
+    SolveResult r = SolveWith(m, solver, 2.0 * support::kSanitizerSlowdown, 1e-3);
     double lo = *r.stats.lower;
     EXPECT_GE(lo, 10 * 0.95 * 0.95 * 0.95 + 1);
     EXPECT_GE(lo, 0.9 * v);
@@ -125,7 +105,7 @@ TEST(Simulation, ReturnAgreesWithTheLowerBound) {
   // 19.54) over 1000 runs). 300 steps make the truncation (0.95^300 * 200 < 1e-4) negligible.
   for (const char* file : {"tiger.95.POMDP", "shuttle.95.POMDP"}) {
     SCOPED_TRACE(file);
-    ir::Model m = Load(file);
+    ir::Model m = support::LoadModel(file);
     SolveResult r = SolveWith(m, "sarsop", 20.0, 1e-3);
     policy::SimulateOptions so;
     so.runs = 4000;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "core/random.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
 
@@ -20,24 +21,8 @@ std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m);
 /// bound, deeper ones the lower); env IPOMDPC_TRIAL_RATIO="r1,r2,..." overrides them.
 double TrialEpsilon(double gap, double precision, int trial);
 
-/// A small deterministic generator (SplitMix64): the same stream on every platform and library,
-/// unlike std::uniform_real_distribution.
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : s_(seed) {}
-  uint64_t Next() {
-    uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  /// Uniform in [0, n).
-  int Below(int n) { return static_cast<int>(Uniform() * n); }
-
- private:
-  uint64_t s_;
-};
+/// The point-based solvers' random generator: core's SplitMix64 (the same stream on every
+/// platform and library, unlike std::uniform_real_distribution).
+using Rng = core::SplitMix64;
 
 }  // namespace ipomdpc::solve::point

@@ -1,7 +1,7 @@
 // Point-based solvers and bounds against reference values we did not compute:
 // tiger.95's exact V(b0) = 19.371368 (pomdp-solve incprune, converged; also SARSOP's bounds
 // [19.3711, 19.3721] in AdaCompNUS/sarsop examples/POMDPX/Tiger.log), see
-// ../shared/benchmarks/README.md. The model is built here in code (Cassandra's tiger.95).
+// ../shared/benchmarks/README.md. The model is built in code (tests/support: Cassandra's tiger.95).
 
 #include <gtest/gtest.h>
 
@@ -9,37 +9,15 @@
 #include "solve/point/bounds.hpp"
 #include "solve/point/point_solvers.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve::point {
 namespace {
 
 constexpr double kTigerExact = 19.371368;
 
-ir::Model Tiger() {
-  ir::Model m;
-  m.name = "tiger.95";
-  m.format = "pomdp";
-  m.discount = 0.95;
-  m.states = {"tiger-left", "tiger-right"};
-  m.actions = {"listen", "open-left", "open-right"};
-  m.observations = {"tiger-left", "tiger-right"};
-  auto mat = [](int r, int c, std::vector<ir::Triplet> t) {
-    ir::SparseMatrix x(r, c);
-    x.setFromTriplets(t.begin(), t.end());
-    return x;
-  };
-  ir::SparseMatrix ident = mat(2, 2, {{0, 0, 1.0}, {1, 1, 1.0}});
-  ir::SparseMatrix unif = mat(2, 2, {{0, 0, .5}, {0, 1, .5}, {1, 0, .5}, {1, 1, .5}});
-  m.T = {ident, unif, unif};
-  m.O = {mat(2, 2, {{0, 0, .85}, {0, 1, .15}, {1, 0, .15}, {1, 1, .85}}), unif, unif};
-  m.R.resize(2, 3);
-  m.R << -1, -100, 10, -1, 10, -100;
-  m.start = Eigen::Vector2d(0.5, 0.5);
-  return m;
-}
-
 TEST(Bounds, TigerOrdering) {
-  ir::Model m = Tiger();
+  ir::Model m = support::Tiger95();
   InitialBounds b = ComputeInitialBounds(m);
   EXPECT_LE(b.blind, kTigerExact);
   EXPECT_GE(b.fib, kTigerExact);
@@ -56,10 +34,10 @@ TEST(Bounds, TigerOrdering) {
 class TigerSolver : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TigerSolver, BoundsBracketExactValue) {
-  ir::Model m = Tiger();
+  ir::Model m = support::Tiger95();
   SolverOptions opts;
   opts.solver = GetParam();
-  opts.precision = 1e-3;
+  opts.point.precision = 1e-3;
   // PBVI and Perseus have no search towards b0: their upper bound comes from the sawtooth over
   // their own belief set and need not close, so they run for a short fixed time.
   bool searches = GetParam() == "hsvi2" || GetParam() == "sarsop";

@@ -120,19 +120,19 @@ class SarsopSearch {
 diag::Expected<SolveResult> Sarsop::operator()(const ir::Model& m, const StopControl& stop) {
   if (auto err = CheckPointModel(m)) return *err;
   SearchState st(m, opts_, stop);
-  SarsopSearch search(st, opts_.precision);
+  SarsopSearch search(st, opts_.point.precision);
   int trials = 0;
   bool converged = false;
   size_t pruned_at = st.lower().size();
   int64_t prune_visits = 0;
   while (true) {
     double gap = st.Upper(st.root()) - st.Lower(st.root());
-    if (gap <= opts_.precision) {
+    if (gap <= opts_.point.precision) {
       converged = true;
       break;
     }
     if (stop.ShouldStop()) break;
-    search.Sample(TrialEpsilon(gap, opts_.precision, trials));
+    search.Sample(TrialEpsilon(gap, opts_.point.precision, trials));
     ++trials;
     // Prune when the set has grown by 10%, but let pruning (a pass over the optimally reachable
     // tree) cost at most about as many belief visits as the backups did. Counted in work, not

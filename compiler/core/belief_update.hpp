@@ -6,7 +6,7 @@
 
 #include "ir/model.hpp"
 
-namespace ipomdpc::policy {
+namespace ipomdpc::core {
 
 /// Predicted state distribution after action a: (b^T T[a])^T.
 Eigen::VectorXd Predict(const ir::Model& m, const Eigen::VectorXd& b, int a);
@@ -18,4 +18,4 @@ Eigen::VectorXd ObservationProbabilities(const ir::Model& m, const Eigen::Vector
 /// leaves `out` unchanged when it is zero.
 double Update(const ir::Model& m, const Eigen::VectorXd& predicted, int a, int z, Eigen::VectorXd* out);
 
-}  // namespace ipomdpc::policy
+}  // namespace ipomdpc::core

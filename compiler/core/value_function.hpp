@@ -1,14 +1,18 @@
 #pragma once
 // What every solver hands to the policy stage: a set of alpha vectors, each with its action and,
 // where the solver knows them, the successor vector it chose per observation (a policy graph in
-// table form, as AI-Toolbox's VEntry and pomdp-solve's .pg).
+// table form, as AI-Toolbox's VEntry and pomdp-solve's .pg); the controller solvers hand over
+// their policy graph itself besides.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace ipomdpc::solve {
+#include "core/policy_graph.hpp"
+
+namespace ipomdpc::core {
 
 struct AlphaVector {
   Eigen::VectorXd values;  ///< |S|, in the reward sense
@@ -50,11 +54,19 @@ struct SolveStats {
   std::string lp_backend;              ///< "clp", "exact", or empty
   double prune_tolerance = 0.0;
   int64_t peak_vectors = 0;
+  /// Controller solvers (bpi, nlp): the exact value at b0 of the stochastic controller before
+  /// rounding, and (nlp) whether no NLP optimum beat the warm start it was given.
+  std::optional<double> stochastic_value;
+  bool from_warm_start = false;
 };
 
 struct SolveResult {
   ValueFunction value_function;
   SolveStats stats;
+  /// Controller solvers: the deterministic graph they found (start node, exact node values);
+  /// `value_function` holds the same nodes as a closed set of vectors. The policy stage takes
+  /// the graph as it is, without extracting one from the vectors.
+  std::optional<PolicyGraph> graph;
 };
 
-}  // namespace ipomdpc::solve
+}  // namespace ipomdpc::core

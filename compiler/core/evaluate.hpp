@@ -13,10 +13,10 @@
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/stop.hpp"
+#include "core/policy_graph.hpp"
+#include "core/stop.hpp"
 
-namespace ipomdpc::policy {
+namespace ipomdpc::core {
 
 struct Evaluation {
   Eigen::MatrixXd V;          ///< nodes x states
@@ -40,7 +40,7 @@ struct EvaluateOptions {
   /// iteration (every finite-horizon step, every chunk after the first of the iterative solve)
   /// polls it; past it, Evaluate fails with an error saying so, or with bound_when_cut returns
   /// its iterate and bound. Small systems always use the LU (milliseconds).
-  const solve::StopControl* stop = nullptr;
+  const StopControl* stop = nullptr;
   /// Iterative only: at most this many value-iteration sweeps.
   int64_t max_iterations = 10000000;
   /// When the iteration is cut (stop, or max_iterations) after at least one sweep, return its
@@ -86,4 +86,4 @@ diag::Expected<Evaluation> Evaluate(const ir::Model& m, const StochasticControll
 diag::Expected<double> ValueLost(const ir::Model& m, const PolicyGraph& before, const PolicyGraph& after,
                                  const EvaluateOptions& opts = {});
 
-}  // namespace ipomdpc::policy
+}  // namespace ipomdpc::core

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <string>
 
-namespace ipomdpc::solve {
+namespace ipomdpc::core {
 
 class Progress {
  public:
@@ -24,4 +24,4 @@ class Progress {
   bool printed_ = false;
 };
 
-}  // namespace ipomdpc::solve
+}  // namespace ipomdpc::core

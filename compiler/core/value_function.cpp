@@ -1,8 +1,8 @@
-#include "solve/value_function.hpp"
+#include "core/value_function.hpp"
 
 #include <limits>
 
-namespace ipomdpc::solve {
+namespace ipomdpc::core {
 
 int ValueFunction::BestAt(const Eigen::VectorXd& b) const {
   int best = -1;
@@ -22,4 +22,4 @@ double ValueFunction::ValueAt(const Eigen::VectorXd& b) const {
   return i < 0 ? -std::numeric_limits<double>::infinity() : vectors[i].values.dot(b);
 }
 
-}  // namespace ipomdpc::solve
+}  // namespace ipomdpc::core

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-namespace ipomdpc::policy {
+namespace ipomdpc::core {
 
 struct PolicyGraph {
   int num_observations = 0;
@@ -23,4 +23,4 @@ struct PolicyGraph {
   int Next(int node, int z) const { return next[static_cast<size_t>(node) * num_observations + z]; }
 };
 
-}  // namespace ipomdpc::policy
+}  // namespace ipomdpc::core

@@ -1,4 +1,4 @@
-#include "policy/evaluate.hpp"
+#include "core/evaluate.hpp"
 
 #include <Eigen/SparseCore>
 #include <Eigen/IterativeLinearSolvers>
@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-namespace ipomdpc::policy {
+namespace ipomdpc::core {
 
 namespace {
 
@@ -79,7 +79,7 @@ struct IterativeOutcome {
 
 IterativeOutcome SolveIteratively(const System& sys, double gamma, const EvaluateOptions& opts) {
   constexpr int kKrylovChunk = 20;
-  const solve::StopControl* stop = opts.stop;
+  const StopControl* stop = opts.stop;
   IterativeOutcome out;
   out.x = sys.R;
   out.bound = ResidualBound(sys, gamma, out.x);
@@ -163,12 +163,12 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
       return diag::Error("cannot evaluate a policy graph with discount 1 and no horizon");
     }
   }
-  const solve::StopControl* stop = opts.stop;
+  const StopControl* stop = opts.stop;
   auto stopped = [&](const char* where) {
     return diag::Error(std::string("policy evaluation stopped by ") +
-                       (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") + " " + where);
+                       (StopControl::Interrupted() ? "an interrupt" : "the time limit") + " " + where);
   };
-  const bool budgeted = stop && (stop->HasDeadline() || solve::StopControl::Interrupted());
+  const bool budgeted = stop && (stop->HasDeadline() || StopControl::Interrupted());
   double error_bound = 0;
   if (horizon) {
     x = Eigen::VectorXd::Zero(dim);
@@ -304,4 +304,4 @@ diag::Expected<double> ValueLost(const ir::Model& m, const PolicyGraph& before, 
   return b->value_at_start - a->value_at_start;
 }
 
-}  // namespace ipomdpc::policy
+}  // namespace ipomdpc::core

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <optional>
 
-namespace ipomdpc::solve {
+namespace ipomdpc::core {
 
 class StopControl {
  public:
@@ -35,4 +35,4 @@ class StopControl {
   static std::atomic<bool> interrupted_;
 };
 
-}  // namespace ipomdpc::solve
+}  // namespace ipomdpc::core

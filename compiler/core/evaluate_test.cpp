@@ -1,4 +1,4 @@
-#include "policy/evaluate.hpp"
+#include "core/evaluate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "policy/minimize.hpp"
-#include "policy/test_models.hpp"
+#include "support/models.hpp"
 
-namespace ipomdpc::policy {
+namespace ipomdpc::core {
 namespace {
 
 // Always listen: V = -1 / (1 - 0.95) = -20 in every state.
@@ -32,7 +32,7 @@ PolicyGraph ListenOnceThenOpen() {
 }
 
 TEST(Evaluate, AlwaysListenIsMinusTwenty) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto ev = Evaluate(m, AlwaysListen());
   ASSERT_TRUE(ev.ok()) << ev.error().message;
   EXPECT_NEAR(ev->value_at_start, -20.0, 1e-12);
@@ -42,7 +42,7 @@ TEST(Evaluate, AlwaysListenIsMinusTwenty) {
 }
 
 TEST(Evaluate, ListenOnceThenOpenMatchesHandDerivation) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto ev = Evaluate(m, ListenOnceThenOpen());
   ASSERT_TRUE(ev.ok());
   const double v0 = -7.175 / 0.0975;
@@ -53,7 +53,7 @@ TEST(Evaluate, ListenOnceThenOpenMatchesHandDerivation) {
 }
 
 TEST(Evaluate, IterativeAgreesWithLu) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   EvaluateOptions it;
   it.iterative = true;
   it.tolerance = 1e-9;
@@ -67,7 +67,7 @@ TEST(Evaluate, IterativeAgreesWithLu) {
 // iterate with the bound gamma/(1-gamma) ||V_k - V_{k-1}||: every exact V(n, s) (LU) lies within
 // it, and it shrinks with k. Without bound_when_cut the cut iterate is returned as before.
 TEST(Evaluate, CutValueIterationBracketsTheExactValues) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto exact = Evaluate(m, ListenOnceThenOpen());
   ASSERT_TRUE(exact.ok());
   double previous = std::numeric_limits<double>::infinity();
@@ -96,7 +96,7 @@ TEST(Evaluate, CutValueIterationBracketsTheExactValues) {
 }
 
 TEST(Evaluate, FiniteHorizon) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   EvaluateOptions h;
   h.horizon = 3;
   auto ev = Evaluate(m, AlwaysListen(), h);
@@ -113,7 +113,7 @@ TEST(Evaluate, FiniteHorizon) {
 // With a = V(L), c = V(R): a = -50.5 + 0.95 (0.75 a + 0.25 c), c = 4.5 + 0.95 (0.25 a + 0.75 c),
 // so a + c = -46 / 0.05 = -920 and the value at the uniform belief is -460.
 TEST(Evaluate, StochasticControllerMatchesHandDerivation) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   StochasticController c;
   c.num_nodes = 1;
   c.num_actions = 3;
@@ -127,7 +127,7 @@ TEST(Evaluate, StochasticControllerMatchesHandDerivation) {
 }
 
 TEST(Evaluate, RejectsMalformedGraphs) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   PolicyGraph g = AlwaysListen();
   g.next = {0, 3};
   EXPECT_FALSE(Evaluate(m, g).ok());
@@ -139,16 +139,16 @@ TEST(Evaluate, RejectsMalformedGraphs) {
 }
 
 TEST(Evaluate, ValueLost) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto lost = ValueLost(m, AlwaysListen(), ListenOnceThenOpen());
   ASSERT_TRUE(lost.ok());
   EXPECT_NEAR(*lost, -20.0 + 7.175 / 0.0975, 1e-10);
 }
 
 }  // namespace
-}  // namespace ipomdpc::policy
+}  // namespace ipomdpc::core
 
-namespace ipomdpc::policy {
+namespace ipomdpc::core {
 namespace {
 
 // tiger.95's optimal policy written down by hand: listen; two net "tiger-left"s open the right
@@ -164,7 +164,7 @@ PolicyGraph TigerOptimalByHand() {
 }
 
 TEST(Evaluate, HandWrittenTigerPolicyHasPomdpSolvesValue) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   auto ev = Evaluate(m, TigerOptimalByHand());
   ASSERT_TRUE(ev.ok());
   EXPECT_NEAR(ev->value_at_start, 19.371368, 5e-7);
@@ -173,22 +173,22 @@ TEST(Evaluate, HandWrittenTigerPolicyHasPomdpSolvesValue) {
 // Merging every listen node (tolerance 1e3) leaves "always listen" (-20): the value lost,
 // computed exactly, is 19.371368 + 20.
 TEST(Evaluate, MergeToleranceValueLost) {
-  auto m = testing::Tiger95();
+  auto m = support::Tiger95();
   PolicyGraph g = TigerOptimalByHand();
   auto ev = Evaluate(m, g);
   ASSERT_TRUE(ev.ok());
   for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(ev->V.row(n).transpose());
-  MinimizeOptions o;
+  policy::MinimizeOptions o;
   o.merge_tolerance = 1e3;
-  PolicyGraph merged = Minimize(g, o);
+  PolicyGraph merged = policy::Minimize(g, o);
   EXPECT_EQ(merged.num_nodes(), 1);
   auto lost = ValueLost(m, g, merged);
   ASSERT_TRUE(lost.ok());
   EXPECT_NEAR(*lost, 19.371368 + 20.0, 5e-7);
   // A tolerance below the gap between the listen nodes' vectors merges nothing.
   o.merge_tolerance = 1e-3;
-  EXPECT_EQ(Minimize(g, o).num_nodes(), 5);
+  EXPECT_EQ(policy::Minimize(g, o).num_nodes(), 5);
 }
 
 }  // namespace
-}  // namespace ipomdpc::policy
+}  // namespace ipomdpc::core

@@ -1,9 +1,9 @@
-#include "solve/stop.hpp"
+#include "core/stop.hpp"
 
 #include <csignal>
 #include <limits>
 
-namespace ipomdpc::solve {
+namespace ipomdpc::core {
 
 std::atomic<bool> StopControl::interrupted_{false};
 
@@ -21,4 +21,4 @@ extern "C" void OnSigint(int) {
 
 void StopControl::InstallSignalHandler() { std::signal(SIGINT, OnSigint); }
 
-}  // namespace ipomdpc::solve
+}  // namespace ipomdpc::core

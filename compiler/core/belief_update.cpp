@@ -1,6 +1,6 @@
-#include "policy/belief_update.hpp"
+#include "core/belief_update.hpp"
 
-namespace ipomdpc::policy {
+namespace ipomdpc::core {
 
 Eigen::VectorXd Predict(const ir::Model& m, const Eigen::VectorXd& b, int a) {
   return m.T[a].transpose() * b;
@@ -24,4 +24,4 @@ double Update(const ir::Model& m, const Eigen::VectorXd& predicted, int a, int z
   return p;
 }
 
-}  // namespace ipomdpc::policy
+}  // namespace ipomdpc::core

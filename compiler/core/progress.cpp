@@ -1,10 +1,10 @@
-#include "solve/progress.hpp"
+#include "core/progress.hpp"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace ipomdpc::solve {
+namespace ipomdpc::core {
 
 bool Progress::StderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
@@ -17,4 +17,4 @@ void Progress::Report(const std::string& line, bool force) {
   std::fprintf(stderr, "%s\n", line.c_str());
 }
 
-}  // namespace ipomdpc::solve
+}  // namespace ipomdpc::core

@@ -1,0 +1,14 @@
+# core/: the types and kernels shared by the solvers and the policy stage, below both: value
+# functions, policy graphs, stochastic controllers, exact evaluation, the belief update, stop
+# control, progress lines, the random generator and row sampling.
+add_library(ipomdpc_core STATIC
+  belief_update.cpp
+  evaluate.cpp
+  progress.cpp
+  stop.cpp
+  value_function.cpp
+)
+target_link_libraries(ipomdpc_core PUBLIC ipomdpc_ir PRIVATE ipomdpc_suitesparse ipomdpc_warnings)
+if(IPOMDPC_BUILD_TESTS)
+  ipomdpc_add_test(core_test SOURCES evaluate_test.cpp LIBS ipomdpc_core ipomdpc_policy ipomdpc_test_support)
+endif()

@@ -1,0 +1,93 @@
+#include "pipeline/load.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "ir/dump.hpp"
+#include "parse/cassandra/parser.hpp"
+#include "parse/ipomdp/ast_dump.hpp"
+#include "parse/ipomdp/parser.hpp"
+#include "sema/lower.hpp"
+
+namespace ipomdpc::pipeline {
+
+namespace {
+
+std::string LowerExtension(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// -W flags on the sink.
+std::optional<diag::Diagnostic> ApplyWarningFlags(const std::vector<std::string>& flags, diag::Sink& sink) {
+  for (const std::string& w : flags) {
+    if (w == "error") sink.PromoteAllWarnings();
+    else if (w.rfind("error=", 0) == 0 && w.size() > 6) sink.PromoteWarning(w.substr(6));
+    else if (w.rfind("no-", 0) == 0 && w.size() > 3) sink.IgnoreWarning(w.substr(3));
+    else return diag::Error("-W" + w + ": expected -Werror, -Werror=NAME or -Wno-NAME");
+  }
+  return std::nullopt;
+}
+
+ir::ValidateOptions Validation(const LoadOptions& opts) {
+  ir::ValidateOptions v;
+  v.tolerance = opts.tolerance;
+  v.renormalize_tolerance = opts.renormalize ? 1e-2 : 0.0;
+  return v;
+}
+
+// parse/ipomdp -> [ast] -> sema (resolve, lower, validate).
+diag::Expected<ir::Model> LoadIpomdp(const std::string& path, const LoadOptions& opts, diag::Sink& sink,
+                                     const Dumps& dumps) {
+  auto source = diag::ReadSourceFile(path);
+  if (!source) return source.take_error();
+  auto file = parse::ipomdp::Parse(*source);
+  if (!file) return file.take_error();
+  if (dumps.After(Stage::kAst, [&] { return parse::ipomdp::DumpAst(*file); })) return ir::Model{};
+  sema::LowerOptions l;
+  for (const auto& [name, value] : opts.defines) l.defines.push_back({name, value});
+  l.max_memory = opts.max_memory;
+  l.validate = Validation(opts);
+  return sema::Lower(*file, l, sink);
+}
+
+// parse/cassandra (which builds and validates the IR itself).
+diag::Expected<ir::Model> LoadCassandra(const std::string& path, const LoadOptions& opts, diag::Sink& sink,
+                                        const Dumps& dumps) {
+  if (dumps.Wants(Stage::kAst))
+    return diag::Error("--dump=ast: '" + path +
+                       "' is a Cassandra model, which has no syntax tree (its parser builds the IR directly); "
+                       "--dump=ir shows the IR");
+  parse::CassandraOptions c;
+  c.tolerance = opts.tolerance;
+  c.renormalize = opts.renormalize;
+  c.max_memory = opts.max_memory;
+  return parse::ParseCassandraFile(path, c, sink);
+}
+
+}  // namespace
+
+diag::Expected<ir::Model> LoadModel(const std::string& path, const LoadOptions& opts, diag::Sink& sink,
+                                    const Dumps& dumps) {
+  if (auto e = ApplyWarningFlags(opts.warning_flags, sink)) return *e;
+  const std::string ext = LowerExtension(path);
+  diag::Expected<ir::Model> model = diag::Error("");
+  if (ext == "pomdp") {
+    model = LoadCassandra(path, opts, sink, dumps);
+  } else if (ext == "ipomdp") {
+    model = LoadIpomdp(path, opts, sink, dumps);
+  } else {
+    return diag::Error("cannot read '" + path + "': unknown model format '." + ext +
+                       "' (expected .pomdp/.POMDP or .ipomdp)");
+  }
+  if (model && sink.has_errors())  // warnings made errors; they are in the sink already
+    return diag::Error("'" + path + "': warnings are treated as errors (-Werror)");
+  if (model && !dumps.EndsAfter(Stage::kAst)) dumps.After(Stage::kIr, [&] { return ir::DumpModel(*model); });
+  return model;
+}
+
+}  // namespace ipomdpc::pipeline

@@ -1,0 +1,152 @@
+#include "pipeline/pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <optional>
+
+#include "pipeline/version.hpp"
+#include "emit/graph_emitters.hpp"
+#include "emit/header_emitter.hpp"
+#include "policy/dump.hpp"
+#include "solve/solver.hpp"
+
+namespace ipomdpc::pipeline {
+
+const char* StageName(Stage s) {
+  switch (s) {
+    case Stage::kAst: return "ast";
+    case Stage::kIr: return "ir";
+    case Stage::kPolicy: return "policy";
+  }
+  return "";
+}
+
+bool Dumps::Wants(Stage s) const { return std::find(stages.begin(), stages.end(), s) != stages.end(); }
+
+bool Dumps::EndsAfter(Stage s) const {
+  if (stages.empty()) return false;
+  return std::all_of(stages.begin(), stages.end(), [s](Stage t) { return t <= s; });
+}
+
+bool Dumps::After(Stage s, const std::function<std::string()>& render) const {
+  if (Wants(s) && write) write(s, render());
+  return EndsAfter(s);
+}
+
+std::string CanonicalOptions(const Options& o, const std::string& solver) {
+  static const char* kFormats[] = {"cpp", "c", "json", "dot"};
+  static const char* kLayouts[] = {"auto", "aligned", "packed", "rows"};
+  const EmitSettings e = o.emit.value_or(EmitSettings{});
+  std::string t;
+  t += fmt::format("format={}\n", kFormats[static_cast<int>(e.format)]);
+  t += fmt::format("solver={}\n", solver);
+  t += fmt::format("namespace={}\n", e.name_space);
+  t += fmt::format("safe-action={}\n", e.safe_action);
+  t += fmt::format("runtime={}\n", e.runtime == emit::RuntimeKind::kGraph ? "graph" : "belief");
+  t += fmt::format("layout={}\n", kLayouts[static_cast<int>(e.layout)]);
+  if (e.runtime == emit::RuntimeKind::kBelief)
+    t += fmt::format("belief-scalar={}\n", e.belief_scalar == emit::BeliefScalar::kFloat ? "float" : "fixed");
+  t += solve::CanonicalSettings(o.solver);
+  if (o.merge_tolerance) t += fmt::format("merge-tolerance={}\n", ir::FormatDouble(*o.merge_tolerance));
+  return t;
+}
+
+double PostSolveReserve(double time_limit) {
+  return std::min(1.0, std::max(0.1 * time_limit, std::min(0.3, 0.25 * time_limit)));
+}
+
+namespace {
+
+// --safe-action NAME as an action index (0 when not given).
+diag::Expected<int> SafeAction(const ir::Model& m, const std::string& name) {
+  if (name.empty()) return 0;
+  for (int a = 0; a < m.num_actions(); ++a)
+    if (m.actions[static_cast<size_t>(a)] == name) return a;
+  std::string hint = diag::DidYouMean(name, m.actions);
+  return diag::Error("--safe-action: model '" + m.name + "' has no action '" + name + "'" +
+                     (hint.empty() ? "" : "; " + hint));
+}
+
+diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Options& o) {
+  const EmitSettings& e = *o.emit;
+  emit::Artifact a;
+  a.model = &m;
+  a.graph = &r.certified->graph;
+  a.value_function = &r.solved.value_function;
+  a.certified_value = r.certified->certified_value;
+  a.certified_horizon = r.certified_horizon;
+  a.certified_value_bounds = r.certified->value_bounds;
+  a.options.name_space = e.name_space;
+  a.options.compiler_version = kVersion;
+  a.options.solver = r.solver;
+  a.options.options_text = CanonicalOptions(o, r.solver);
+  a.options.safe_action = r.safe_action;
+  a.options.runtime = e.runtime;
+  a.options.layout = e.layout;
+  a.options.belief_scalar = e.belief_scalar;
+  switch (e.format) {
+    case emit::Format::kCpp: return emit::EmitCpp(a);
+    case emit::Format::kC: return emit::EmitC(a);
+    case emit::Format::kJson: return emit::EmitJson(a);
+    case emit::Format::kDot: return emit::EmitDot(a);
+  }
+  return diag::Error("internal: unknown output format");
+}
+
+}  // namespace
+
+diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
+  Result out;
+  out.solver = o.solver.solver.empty() ? solve::DefaultSolverFor(m) : o.solver.solver;
+  if (o.emit) {
+    auto safe = SafeAction(m, o.emit->safe_action);
+    if (!safe) return safe.take_error();
+    out.safe_action = *safe;
+  }
+
+  // solve. --time-limit bounds the whole run: `budget` runs out at the limit; the solver stops
+  // PostSolveReserve earlier so that extraction, minimization, evaluation and emission (which
+  // poll `budget` where their cost is unbounded: evaluation of large graphs) finish within it.
+  solve::SolverOptions so = o.solver;
+  so.solver = out.solver;
+  auto solver = solve::MakeSolver(so);
+  if (!solver) return solver.take_error();
+  const core::StopControl budget(o.budget ? std::nullopt : so.time_limit);
+  std::optional<double> solver_limit = so.time_limit;
+  if (solver_limit) solver_limit = std::max(0.0, *solver_limit - PostSolveReserve(*solver_limit));
+  const core::StopControl own_stop(solver_limit);
+  auto solved = (**solver)(m, o.budget ? *o.budget : own_stop);
+  if (!solved) return solved.take_error();
+  out.solved = std::move(*solved);
+  const core::SolveStats& st = out.solved.stats;
+  if (o.emit && (st.interrupted || st.timed_out))
+    out.notes += fmt::format("ipomdpc: warning: solver {} stopped early ({}); emitting its best policy so far\n",
+                             out.solver, st.interrupted ? "interrupted" : "time limit");
+
+  // certify: the policy graph, evaluated over the finite horizon when there is one (needed at
+  // discount 1); without emit a solver that found no vectors has nothing to certify.
+  if (!o.emit && out.solved.value_function.vectors.empty() && !out.solved.graph) return out;
+  policy::CertifyOptions co;
+  co.merge_tolerance = o.merge_tolerance;
+  co.eval.horizon = so.horizon ? so.horizon : m.horizon;
+  co.eval.stop = o.budget ? nullptr : &budget;
+  auto certified = policy::Certify(m, out.solved, co);
+  if (!certified) return certified.take_error();
+  out.certified_horizon = co.eval.horizon;
+  out.notes += certified->notes;
+  out.certified = std::move(*certified);
+  if (o.dumps.After(Stage::kPolicy, [&] { return policy::DumpPolicy(m, *out.certified); })) {
+    out.ended_after_dump = true;
+    return out;
+  }
+
+  // emit
+  if (!o.emit) return out;
+  auto text = Emit(m, out, o);
+  if (!text) return text.take_error();
+  out.text = std::move(*text);
+  return out;
+}
+
+}  // namespace ipomdpc::pipeline

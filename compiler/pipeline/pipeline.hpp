@@ -1,0 +1,93 @@
+#pragma once
+// The compiler as a straight list of stages, one call each, every result checked, a dump hook
+// after each (STYLE.md §2, after re2c's ast_to_dfa):
+//
+//   LoadModel (load.hpp): file -> parse -> [ast] -> sema / validation -> [ir]   ir::Model
+//   Run:                  ir::Model -> solve                                    core::SolveResult
+//                         -> certify (extract, minimize, evaluate) -> [policy]  policy::Certified
+//                         -> emit                                               std::string
+//
+// `ipomdpc compile` runs every stage; `ipomdpc solve` stops after certify (and writes the
+// solver's own files); `ipomdpc pareto` runs solve and certify once per node budget
+// (pareto.hpp). Stages never talk through globals: one type crosses each boundary.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/stop.hpp"
+#include "core/value_function.hpp"
+#include "diag/diagnostic.hpp"
+#include "emit/artifact.hpp"
+#include "ir/model.hpp"
+#include "policy/certify.hpp"
+#include "solve/options.hpp"
+
+namespace ipomdpc::pipeline {
+
+/// The stages with a canonical text (--dump=ast|ir|policy): parse/ipomdp/ast_dump.hpp,
+/// ir/dump.hpp, policy/dump.hpp.
+enum class Stage { kAst, kIr, kPolicy };
+const char* StageName(Stage s);  ///< "ast", "ir", "policy"
+
+/// The dump hook: after each stage in `stages` its canonical text goes to `write`, and the run
+/// ends after the last stage listed (so `--dump=ir` needs no solver).
+struct Dumps {
+  std::vector<Stage> stages;
+  std::function<void(Stage, const std::string&)> write;
+  bool Wants(Stage s) const;
+  /// The run ends after `s`: no later stage is wanted.
+  bool EndsAfter(Stage s) const;
+  /// Writes the stage's text when wanted (rendering it only then); true when the run ends here.
+  bool After(Stage s, const std::function<std::string()>& render) const;
+};
+
+/// What emitting adds (compile's options).
+struct EmitSettings {
+  emit::Format format = emit::Format::kCpp;
+  std::string name_space;   ///< --namespace; empty: from the model name
+  std::string safe_action;  ///< --safe-action NAME; empty: the model's first action
+  emit::RuntimeKind runtime = emit::RuntimeKind::kGraph;
+  emit::Layout layout = emit::Layout::kAuto;
+  emit::BeliefScalar belief_scalar = emit::BeliefScalar::kFloat;
+};
+
+struct Options {
+  solve::SolverOptions solver;            ///< solver.solver empty: solve::DefaultSolverFor(model)
+  std::optional<double> merge_tolerance;  ///< --merge-tolerance V (policy::CertifyOptions)
+  std::optional<EmitSettings> emit;       ///< unset: the run ends after certify
+  /// The caller's time budget for the solve stage (pareto: one per node budget, shared by its
+  /// BPI and NLP runs) instead of solver.time_limit; certification then runs to its end, so a
+  /// value is always exact. Unset: solver.time_limit bounds the whole run (PostSolveReserve).
+  const core::StopControl* budget = nullptr;
+  Dumps dumps;
+};
+
+struct Result {
+  std::string solver;                          ///< the solver that ran
+  core::SolveResult solved;                    ///< the solve stage's output
+  std::optional<policy::Certified> certified;  ///< unset only without emit, for an empty value function
+  std::optional<int> certified_horizon;        ///< the horizon certification evaluated over
+  int safe_action = 0;                         ///< index of the resolved --safe-action (emit)
+  std::string text;                            ///< the emitted file (emit)
+  /// Remarks for stderr, one "ipomdpc: note/warning: ..." line each: the solver stopping early
+  /// (emit), then certification's notes.
+  std::string notes;
+  bool ended_after_dump = false;  ///< the dump hook ended the run before its last stage
+};
+
+/// Solve, certify and (with options.emit) emit. Errors: unknown solver or --safe-action, the
+/// solver's, extraction's, the emitter's.
+diag::Expected<Result> Run(const ir::Model& m, const Options& options);
+
+/// Canonical "key=value" lines of every option that changes the emitted output; hashed into the
+/// header with the model (the input hash). Needs options.emit.
+std::string CanonicalOptions(const Options& options, const std::string& solver);
+
+/// Seconds of --time-limit kept from the solver for extraction, minimization, exact evaluation
+/// and emission (a tenth, at least 0.3 s or a quarter of a shorter limit, at most 1 s); those
+/// stages stop at the limit itself.
+double PostSolveReserve(double time_limit);
+
+}  // namespace ipomdpc::pipeline
