@@ -11,3 +11,6 @@ target_include_directories(ipomdpc_pipeline PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/g
 target_link_libraries(ipomdpc_pipeline
   PUBLIC ipomdpc_ir ipomdpc_core ipomdpc_solve ipomdpc_policy ipomdpc_emit
   PRIVATE ipomdpc_parse_cassandra ipomdpc_sema fmt::fmt ipomdpc_warnings)
+if(IPOMDPC_BUILD_TESTS)
+  ipomdpc_add_test(pipeline_test SOURCES pipeline_test.cpp LIBS ipomdpc_pipeline ipomdpc_test_support)
+endif()

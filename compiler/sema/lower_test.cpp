@@ -522,5 +522,26 @@ TEST(Semantics, LatentModelsAndNoisyObservations) {
   EXPECT_EQ(m->structure->observation_factors[0].name, "seen");
 }
 
+// The IR is validated as the Cassandra front end validates it, and a row that fails points into
+// the source: the transition's definition. 0.7 + 0.2 + 0.1 is 1 - 2^-53 in doubles, which lowering
+// accepts (1e-9) but a validation tolerance below that does not.
+TEST(Validation, FailingRowsPointAtTheirDeclaration) {
+  const std::string text =
+      "model m\ndiscount 0.9\nstate x : {a, b, c}\nagent robot { actions go }\n"
+      "transition x {\n  otherwise -> {a: 0.7, b: 0.2, c: 0.1}\n}\nstart x = a\n";
+  auto file = parse::ipomdp::Parse(std::make_shared<const diag::SourceFile>("m.ipomdp", text));
+  ASSERT_TRUE(file.ok());
+  LowerOptions opts;
+  diag::Sink sink;
+  ASSERT_TRUE(Lower(*file, opts, sink).ok());
+  opts.validate.tolerance = 1e-17;
+  auto m = Lower(*file, opts, sink);
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(diag::Render(m.error()),
+            "m.ipomdp:5:14: error: T: action 'go' from state 'a' sums to 1\n"
+            "transition x {\n"
+            "             ^\n");
+}
+
 }  // namespace
 }  // namespace ipomdpc::sema

@@ -1,4 +1,7 @@
-# Golden files: one CTest entry per case folder under cases/ (ctest -R golden_<case>).
+# Golden files: one CTest entry per case folder under cases/ (ctest -R golden_<case>). A case pins
+# the emitted files (expected.hpp, .h, .json, .dot), or the diagnostics, and the canonical texts
+# of the middle stages it lists (expected.ast, expected.ir, expected.policy: --dump). Every model
+# in models/ has a case with its syntax tree and IR.
 # Each case's checked-in expected.hpp / expected.h is also compiled into a replay program that
 # must reproduce the compiler's actions on sampled observations (run_golden.sh), and with the
 # firmware flags by runtime_golden_headers (g++, clang++, arm-none-eabi-g++).

@@ -7,6 +7,9 @@
 #   formats="cpp c ..." outputs compared byte for byte with expected.{hpp,h,json,dot}
 #   expect=error        a diagnostics case: stderr compared with expected.stderr, non-zero exit,
 #                       and no output file written
+#   dumps="ast ir ..."  stages whose canonical text (`compile ... --dump=STAGE`) is compared with
+#                       expected.STAGE. A text over 1 MiB is pinned by its head (the lines before
+#                       its first line "start") and a last line "sha256 HEX bytes N" instead.
 # For each REPLAY program (built from the golden headers), the compiler's own replay trace
 # (--trace: observations sampled from the model, actions from its policy graph) is replayed
 # and must give the same actions. With --update (or IPOMDPC_UPDATE_GOLDENS=1) the expected
@@ -19,7 +22,7 @@ replays=()
 for a in "$@"; do
   if [ "$a" = --update ]; then update=1; else replays+=("$a"); fi
 done
-model="" options="" formats="cpp" expect="ok"
+model="" options="" formats="cpp" expect="ok" dumps=""
 # shellcheck disable=SC1091
 source "$case_dir/args"
 cd "$case_dir" || exit 1
@@ -42,6 +45,29 @@ if [ "$expect" = error ]; then
   fi
   exit $fail
 fi
+
+# The --dump texts.
+for stage in $dumps; do
+  # shellcheck disable=SC2086
+  if ! "$ipomdpc" compile "$model" -q $options --dump="$stage" >"$tmp/dump.$stage" 2>"$tmp/dump.err"; then
+    cat "$tmp/dump.err" >&2
+    echo "golden: ipomdpc compile --dump=$stage failed" >&2
+    exit 1
+  fi
+  bytes=$(wc -c <"$tmp/dump.$stage")
+  if [ "$bytes" -gt 1048576 ]; then
+    { sed '/^start$/,$d' "$tmp/dump.$stage"; echo "sha256 $(sha256sum <"$tmp/dump.$stage" | cut -d' ' -f1) bytes $bytes"; } \
+      >"$tmp/dump.$stage.pinned"
+    mv "$tmp/dump.$stage.pinned" "$tmp/dump.$stage"
+  fi
+  if [ "$update" = 1 ]; then
+    cp "$tmp/dump.$stage" "expected.$stage"
+  elif ! cmp -s "expected.$stage" "$tmp/dump.$stage"; then
+    diff -u "expected.$stage" "$tmp/dump.$stage" | head -40
+    echo "golden: $case_dir/expected.$stage is out of date (scripts/update-golden)" >&2
+    fail=1
+  fi
+done
 
 first=1
 for f in $formats; do

@@ -40,10 +40,11 @@ std::string Dist(const ast::Dist& d) {
 
 std::string Value(const ast::ValueDecl& v) { return v.name.text + (v.display ? " as \"" + *v.display + "\"" : ""); }
 
-// `head = dist`, or `head` and one indented line per case.
+// `head = dist` (a case: `when c -> dist`), or `head` and one indented line per case.
 void Body(std::string& out, const std::string& head, const ast::Body& b, const std::string& indent) {
   if (!b.is_block) {
-    out += indent + head + " = " + Dist(b.dist) + "\n";
+    const bool is_case = head.size() >= 2 && head.compare(head.size() - 2, 2, "->") == 0;
+    out += indent + head + (is_case ? " " : " = ") + Dist(b.dist) + "\n";
     return;
   }
   out += indent + head + "\n";

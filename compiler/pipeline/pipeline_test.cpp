@@ -1,0 +1,137 @@
+// The pipeline's stages on models in memory and on files: the dump hook, the input-hash text
+// and its stability, and compile/solve sharing one run.
+#include "pipeline/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "pipeline/load.hpp"
+#include "pipeline/pareto.hpp"
+#include "support/models.hpp"
+
+namespace ipomdpc::pipeline {
+namespace {
+
+TEST(Dumps, EndAfterTheLastStageAsked) {
+  Dumps d;
+  EXPECT_FALSE(d.EndsAfter(Stage::kPolicy));
+  d.stages = {Stage::kIr};
+  EXPECT_FALSE(d.EndsAfter(Stage::kAst));
+  EXPECT_TRUE(d.EndsAfter(Stage::kIr));
+  d.stages = {Stage::kPolicy, Stage::kAst};
+  EXPECT_FALSE(d.EndsAfter(Stage::kIr));
+  EXPECT_TRUE(d.EndsAfter(Stage::kPolicy));
+  std::vector<std::string> written;
+  d.write = [&](Stage s, const std::string& text) { written.push_back(std::string(StageName(s)) + ":" + text); };
+  EXPECT_FALSE(d.After(Stage::kAst, [] { return std::string("tree"); }));
+  EXPECT_FALSE(d.After(Stage::kIr, [] { return std::string("never rendered"); }));
+  EXPECT_EQ(written, (std::vector<std::string>{"ast:tree"}));
+}
+
+TEST(LoadModel, DumpsTheSyntaxTreeAndTheIr) {
+  std::vector<std::pair<Stage, std::string>> dumps;
+  Dumps d;
+  d.stages = {Stage::kAst, Stage::kIr};
+  d.write = [&](Stage s, const std::string& text) { dumps.emplace_back(s, text); };
+  diag::Sink sink;
+  auto m = LoadModel(support::ModelPath("tiger.ipomdp"), {}, sink, d);
+  ASSERT_TRUE(m.ok()) << diag::Render(m.error());
+  ASSERT_EQ(dumps.size(), 2u);
+  EXPECT_EQ(dumps[0].second.rfind("ipomdpc-ast 1\nmodel tiger\ndiscount 0.95\n", 0), 0u) << dumps[0].second;
+  EXPECT_EQ(dumps[1].second.rfind("ipomdpc-ir 1\nmodel tiger\nformat ipomdp\n", 0), 0u) << dumps[1].second;
+  // A Cassandra model has no syntax tree.
+  auto c = LoadModel(support::ModelPath("tiger.95.POMDP"), {}, sink, d);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("no syntax tree"), std::string::npos);
+}
+
+TEST(Run, CertifiesAndEmitsOnce) {
+  const ir::Model m = support::Tiger95();
+  Options o;
+  o.solver.solver = "incprune";
+  auto solved = pipeline::Run(m, o);
+  ASSERT_TRUE(solved.ok()) << solved.error().message;
+  ASSERT_TRUE(solved->certified && solved->certified->certified_value);
+  EXPECT_NEAR(*solved->certified->certified_value, 19.371368, 1e-6);
+  EXPECT_EQ(solved->certified->graph.num_nodes(), 5);
+  EXPECT_TRUE(solved->text.empty());
+  o.emit = EmitSettings{};
+  o.emit->format = emit::Format::kJson;
+  auto emitted = pipeline::Run(m, o);
+  ASSERT_TRUE(emitted.ok()) << emitted.error().message;
+  EXPECT_NE(emitted->text.find("\"certified_value\": 19.3713683748909"), std::string::npos) << emitted->text;
+  o.dumps.stages = {Stage::kPolicy};
+  std::string policy;
+  o.dumps.write = [&](Stage, const std::string& text) { policy = text; };
+  auto dumped = pipeline::Run(m, o);
+  ASSERT_TRUE(dumped.ok());
+  EXPECT_TRUE(dumped->ended_after_dump);
+  EXPECT_TRUE(dumped->text.empty());
+  EXPECT_EQ(policy.rfind("ipomdpc-policy 1\nnodes 5 (extracted 5, minimized 5)\nstart 0\n", 0), 0u) << policy;
+}
+
+TEST(Run, UnknownSafeActionFailsBeforeSolving) {
+  Options o;
+  o.emit = EmitSettings{};
+  o.emit->safe_action = "jump";
+  auto r = pipeline::Run(support::Tiger95(), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("no action 'jump'"), std::string::npos);
+}
+
+// The text the input hash covers: for default settings exactly what it always was (so goldens
+// keep their hashes); a solver setting added later appears only when changed.
+TEST(CanonicalOptions, DefaultsKeepTheirTextAndChangesAddALine) {
+  Options o;
+  o.emit = EmitSettings{};
+  const std::string standard =
+      "format=cpp\nsolver=incprune\nnamespace=\nsafe-action=\nruntime=graph\nlayout=auto\n"
+      "epsilon=1e-09\nprecision=0.001\nseed=1\nlp=auto\nprune-tolerance=1e-09\n";
+  EXPECT_EQ(CanonicalOptions(o, "incprune"), standard);
+  o.solver.controller.max_nodes = 4;
+  o.merge_tolerance = 0.5;
+  EXPECT_EQ(CanonicalOptions(o, "incprune"), standard + "max-nodes=4\nmerge-tolerance=0.5\n");
+  Options n;
+  n.emit = EmitSettings{};
+  n.solver.controller.nlp.restarts = 7;
+  n.solver.controller.bpi.stall_iterations = 5;
+  n.solver.controller.bpi.time_share = 0.25;
+  EXPECT_EQ(CanonicalOptions(n, "incprune"),
+            standard + "bpi-time-share=0.25\nbpi-stall-iterations=5\nnlp-restarts=7\n");
+  // Settings that do not change a converged result stay out.
+  Options t;
+  t.emit = EmitSettings{};
+  t.solver.threads = 2;
+  t.solver.time_limit = 3;
+  t.solver.progress = true;
+  t.solver.controller.nlp.derivative_test = true;
+  EXPECT_EQ(CanonicalOptions(t, "incprune"), standard);
+}
+
+// Pareto certifies each budget's graph through the same stages: the points are the certified
+// values of minimized graphs, never decreasing with the budget.
+TEST(ParetoFront, PointsAreCertifiedAndMonotone) {
+  const ir::Model m = support::Tiger95();
+  solve::SolverOptions base;
+  ParetoOptions po;
+  po.use_nlp = false;
+  auto pts = ParetoFront(m, {2, 1, 4}, base, po);
+  ASSERT_TRUE(pts.ok()) << pts.error().message;
+  ASSERT_EQ(pts->size(), 3u);
+  EXPECT_EQ((*pts)[0].max_nodes, 1);
+  EXPECT_NEAR((*pts)[0].value, -20.0, 1e-9);  // always listen
+  for (size_t i = 0; i < pts->size(); ++i) {
+    const auto& p = (*pts)[i];
+    EXPECT_LE(p.nodes, p.max_nodes);
+    EXPECT_EQ(p.solver, "bpi");
+    auto ev = core::Evaluate(m, p.graph);
+    ASSERT_TRUE(ev.ok());
+    EXPECT_NEAR(ev->value_at_start, p.value, 1e-9);
+    if (i > 0) EXPECT_GE(p.value, (*pts)[i - 1].value);
+  }
+}
+
+}  // namespace
+}  // namespace ipomdpc::pipeline
