@@ -1,5 +1,5 @@
 # Checks and lowering of .ipomdp models: ast::File -> Program (resolve) -> ir::Model (lower).
-add_library(ipomdpc_sema STATIC resolve.cpp lower.cpp size_limit.cpp)
+add_library(ipomdpc_sema STATIC resolve.cpp expr_compiler.cpp lower.cpp size_limit.cpp)
 target_include_directories(ipomdpc_sema PUBLIC ${PROJECT_SOURCE_DIR}/compiler)
 target_link_libraries(ipomdpc_sema PUBLIC ipomdpc_parse_ipomdp ipomdpc_ir ipomdpc_diag PRIVATE ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)

@@ -1,4 +1,5 @@
-// Resolve: ast::File -> sema::Program. Names, types, parameters (with -D overrides).
+// Resolve: ast::File -> sema::Program. Names, types, parameters (with -D overrides); every
+// expression and rule body goes through the expression compiler (expr_compiler.hpp).
 
 #include <cmath>
 #include <cstdlib>
@@ -6,7 +7,7 @@
 #include <set>
 
 #include "ir/model.hpp"
-#include "sema/eval.hpp"
+#include "sema/expr_compiler.hpp"
 #include "sema/program.hpp"
 
 namespace ipomdpc::sema {
@@ -16,49 +17,10 @@ namespace {
 using diag::Diagnostic;
 using Loc = ast::Location;
 
-// Resolution stops at the first error; inside this file it travels as an exception.
-struct Failure {
-  Diagnostic d;
-};
-[[noreturn]] void Fail(const Loc& loc, std::string message) { throw Failure{diag::Error(loc, std::move(message))}; }
-[[noreturn]] void FailWithNote(const Loc& loc, std::string message, const Loc& note_loc, std::string note) {
-  Diagnostic d = diag::Error(loc, std::move(message));
-  d.notes.push_back(diag::Note(note_loc, std::move(note)));
-  throw Failure{std::move(d)};
-}
-
-// Where an expression is evaluated, which decides what it may read.
-enum class Ctx {
-  kConst,     // parameters, domains, discount, priors, start distributions
-  kDynamics,  // transitions and human policies: the state now and the joint action
-  kObserve,   // observations: the state entered (names mean values after the transition)
-  kReward,    // rewards: the state now, x' after the transition, the robot's action
-};
-
-const char* CtxWhat(Ctx c) {
-  switch (c) {
-    case Ctx::kConst: return "a constant";
-    case Ctx::kDynamics: return "a transition or policy";
-    case Ctx::kObserve: return "an observation";
-    case Ctx::kReward: return "a reward";
-  }
-  return "";
-}
-
-bool IsIntegral(double v) { return std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15; }
-
-CExpr Const(double v, Type t) {
-  CExpr c;
-  c.op = CExpr::kConst;
-  c.value = v;
-  c.type = t;
-  return c;
-}
-
 class Resolver {
  public:
   Resolver(const ast::File& f, const std::vector<Define>& defines, diag::Sink& sink)
-      : f_(f), defines_(defines), sink_(sink) {}
+      : f_(f), defines_(defines), sink_(sink), scope_(f, p_), compiler_(scope_) {}
 
   Program Run() {
     p_.source = f_.source;
@@ -79,7 +41,7 @@ class Resolver {
     ResolveAgents();
     for (const auto& l : f_.lets) {
       DeclareGlobal(l.name, "let");
-      lets_[l.name.text] = LetInfo{&l, false, false};
+      scope_.lets[l.name.text] = Scope::Let{&l, false, false};
     }
     ResolveDiscount();
     ResolveTransitions();
@@ -92,63 +54,13 @@ class Resolver {
   }
 
  private:
-  struct ParamInfo {
-    const ast::Param* decl;
-    double value;
-    Type type;
-    bool used;
-  };
-  struct LetInfo {
-    const ast::Let* decl;
-    bool used;
-    bool compiling;
-  };
-
   // ---- Names -----------------------------------------------------------------------------
   void DeclareGlobal(const ast::Name& n, const char* kind) {
-    auto it = globals_.find(n.text);
-    if (it != globals_.end())
+    auto it = scope_.globals.find(n.text);
+    if (it != scope_.globals.end())
       FailWithNote(n.loc, "'" + n.text + "' is already declared", it->second, "previous declaration is here");
-    globals_[n.text] = n.loc;
+    scope_.globals[n.text] = n.loc;
     (void)kind;
-  }
-
-  std::vector<std::string> AllNames() const {
-    std::vector<std::string> names;
-    for (const auto& [k, v] : globals_) names.push_back(k);
-    for (const auto& s : p_.enum_sets)
-      for (const auto& i : s.idents) names.push_back(i);
-    return names;
-  }
-
-  [[noreturn]] void FailUnknown(const ast::Name& n, const char* what, const std::vector<std::string>& candidates) {
-    std::string msg = std::string("unknown ") + what + " '" + n.text + "'";
-    std::string hint = diag::DidYouMean(n.text, candidates);
-    if (!hint.empty()) msg += "; " + hint;
-    Fail(n.loc, msg);
-  }
-
-  int ComponentByName(const std::string& name) const {
-    for (size_t i = 0; i < p_.comps.size(); ++i)
-      if (p_.comps[i].kind != Component::kModel && p_.comps[i].name == name) return static_cast<int>(i);
-    return -1;
-  }
-
-  std::vector<std::string> ComponentNames() const {
-    std::vector<std::string> v;
-    for (const auto& c : p_.comps)
-      if (c.kind != Component::kModel) v.push_back(c.name);
-    return v;
-  }
-
-  std::string TypeName(const Type& t) const {
-    switch (t.kind) {
-      case Type::kBool: return "bool";
-      case Type::kInt: return "int";
-      case Type::kReal: return "real";
-      case Type::kEnum: return p_.enum_sets[t.enum_set].what;
-    }
-    return "";
   }
 
   int AddEnumSet(std::string what, const std::vector<ast::ValueDecl>& values, std::vector<std::string>* labels) {
@@ -189,11 +101,11 @@ class Resolver {
       std::string msg = "-D " + d.name + "=" + d.value + ": the model has no parameter '" + d.name + "'";
       std::string hint = diag::DidYouMean(d.name, cands);
       if (!hint.empty()) msg += "; " + hint;
-      throw Failure{diag::Error(msg)};
+      throw ResolveError{diag::Error(msg)};
     }
     for (const auto& prm : f_.params) {
       DeclareGlobal(prm.name, "param");
-      CExpr v = Compile(*prm.value, Ctx::kConst, nullptr);
+      CExpr v = compiler_.Compile(*prm.value, Ctx::kConst, nullptr);
       double value = v.value;
       Type type = v.type;
       if (type.kind == Type::kEnum) Fail(prm.value->loc, "a parameter must be a number or a bool");
@@ -207,19 +119,19 @@ class Resolver {
         if (type.kind == Type::kBool) {
           if (def->value == "true" || def->value == "1") value = 1;
           else if (def->value == "false" || def->value == "0") value = 0;
-          else throw Failure{diag::Error(where + ": parameter '" + def->name + "' is a bool; give true or false")};
+          else throw ResolveError{diag::Error(where + ": parameter '" + def->name + "' is a bool; give true or false")};
         } else {
           double x;
           if (!ParseNumber(def->value, x))
-            throw Failure{diag::Error(where + ": '" + def->value + "' is not a number")};
+            throw ResolveError{diag::Error(where + ": '" + def->value + "' is not a number")};
           if (type.kind == Type::kInt && !IsIntegral(x))
-            throw Failure{diag::Error(where + ": parameter '" + def->name + "' is an integer")};
+            throw ResolveError{diag::Error(where + ": parameter '" + def->name + "' is an integer")};
           value = x;
         }
       }
       if (prm.lo) {
         if (type.kind == Type::kBool) Fail(prm.lo->loc, "a bool parameter has no range");
-        CExpr lo = Compile(*prm.lo, Ctx::kConst, nullptr), hi = Compile(*prm.hi, Ctx::kConst, nullptr);
+        CExpr lo = compiler_.Compile(*prm.lo, Ctx::kConst, nullptr), hi = compiler_.Compile(*prm.hi, Ctx::kConst, nullptr);
         if (!lo.type.numeric() || !hi.type.numeric()) Fail(prm.lo->loc, "a parameter range needs numbers");
         if (value < lo.value || value > hi.value) {
           std::string range = "[" + ir::FormatDouble(lo.value) + ", " + ir::FormatDouble(hi.value) + "]";
@@ -230,17 +142,17 @@ class Resolver {
                                    " is outside its range " + range);
         }
       }
-      params_[prm.name.text] = ParamInfo{&prm, value, type, false};
+      scope_.params[prm.name.text] = Scope::Param{&prm, value, type, false};
     }
   }
 
   double ConstNumber(const ast::Expr& e, const char* what) {
-    CExpr c = Compile(e, Ctx::kConst, nullptr);
-    if (!c.type.numeric()) Fail(e.loc, std::string(what) + " must be a number, not " + TypeName(c.type));
+    CExpr c = compiler_.Compile(e, Ctx::kConst, nullptr);
+    if (!c.type.numeric()) Fail(e.loc, std::string(what) + " must be a number, not " + scope_.TypeName(c.type));
     return c.value;
   }
   int ConstInt(const ast::Expr& e, const char* what) {
-    CExpr c = Compile(e, Ctx::kConst, nullptr);
+    CExpr c = compiler_.Compile(e, Ctx::kConst, nullptr);
     if (c.type.kind != Type::kInt || !IsIntegral(c.value))
       Fail(e.loc, std::string(what) + " must be an integer");
     if (std::fabs(c.value) > 1e9) Fail(e.loc, std::string(what) + " is out of range (at most 10^9 in size)");
@@ -308,7 +220,7 @@ class Resolver {
       Fail(f_.agents.empty() ? Loc{f_.source, 0} : f_.agents[0].loc,
            "no planning agent: declare one agent without models (the robot) and its actions");
     p_.robot_name = robot->name.text;
-    robot_set_ = AddEnumSet("action of " + robot->name.text, robot->actions, &p_.robot_actions);
+    scope_.robot_set = AddEnumSet("action of " + robot->name.text, robot->actions, &p_.robot_actions);
     if (human) {
       p_.human_name = human->name.text;
       Component hc;
@@ -363,14 +275,14 @@ class Resolver {
   void ResolveTransitions() {
     std::map<int, Loc> seen;
     for (const auto& t : f_.transitions) {
-      int c = ComponentByName(t.factor.text);
-      if (c < 0) FailUnknown(t.factor, "state factor", ComponentNames());
+      int c = scope_.ComponentByName(t.factor.text);
+      if (c < 0) FailUnknown(t.factor, "state factor", scope_.ComponentNames());
       if (p_.comps[c].kind == Component::kHumanAction)
         Fail(t.factor.loc, "'" + t.factor.text + "' is an agent: its next action comes from its models, not from a transition");
       if (seen.count(c))
         FailWithNote(t.loc, "a second transition for '" + t.factor.text + "'", seen[c], "the first one is here");
       seen[c] = t.loc;
-      p_.transitions[c] = CompileBody(t.body, Ctx::kDynamics, c, false);
+      p_.transitions[c] = compiler_.CompileBody(t.body, Ctx::kDynamics, c, false);
       p_.transition_origin[c] = Origin{"the transition of '" + t.factor.text + "'"};
     }
   }
@@ -380,7 +292,7 @@ class Resolver {
     int with_prior = 0;
     for (const auto& m : human_->models) {
       p_.model_names.push_back(m.name.text);
-      p_.policies.push_back(CompileBody(m.policy, Ctx::kDynamics, p_.human_comp, false));
+      p_.policies.push_back(compiler_.CompileBody(m.policy, Ctx::kDynamics, p_.human_comp, false));
       if (m.prior) {
         ++with_prior;
         double pr = ConstNumber(*m.prior, "a prior");
@@ -416,12 +328,12 @@ class Resolver {
       oc.name = o.name.text;
       oc.loc = o.name.loc;
       const ast::Name& of = o.of ? *o.of : o.name;
-      oc.of = ComponentByName(of.text);
-      if (oc.of < 0) FailUnknown(of, "state factor or agent", ComponentNames());
+      oc.of = scope_.ComponentByName(of.text);
+      if (oc.of < 0) FailUnknown(of, "state factor or agent", scope_.ComponentNames());
       if (o.of) {
-        if (ComponentByName(o.name.text) >= 0 || globals_.count(o.name.text))
+        if (scope_.ComponentByName(o.name.text) >= 0 || scope_.globals.count(o.name.text))
           Fail(o.name.loc, "the observation '" + o.name.text + "' needs a name of its own");
-        oc.noise = CompileBody(o.body, Ctx::kObserve, oc.of, false);
+        oc.noise = compiler_.CompileBody(o.body, Ctx::kObserve, oc.of, false);
       }
       p_.observations.push_back(std::move(oc));
     }
@@ -437,7 +349,7 @@ class Resolver {
       t.name = r.name.text;
       t.loc = r.loc;
       t.sign = r.is_cost ? -1.0 : 1.0;
-      t.body = CompileBody(r.body, Ctx::kReward, -1, true);
+      t.body = compiler_.CompileBody(r.body, Ctx::kReward, -1, true);
       p_.rewards.push_back(std::move(t));
     }
   }
@@ -445,15 +357,15 @@ class Resolver {
   void ResolveStart() {
     std::map<int, Loc> seen;
     for (const auto& s : f_.starts) {
-      int c = ComponentByName(s.target.text);
-      if (c < 0) FailUnknown(s.target, "state factor or agent", ComponentNames());
+      int c = scope_.ComponentByName(s.target.text);
+      if (c < 0) FailUnknown(s.target, "state factor or agent", scope_.ComponentNames());
       if (seen.count(c))
         FailWithNote(s.loc, "a second start distribution for '" + s.target.text + "'", seen[c], "the first one is here");
       seen[c] = s.loc;
       ast::Body b;
       b.loc = s.dist.loc;
       b.dist = s.dist;
-      p_.start[c] = CompileBody(b, Ctx::kConst, c, false);
+      p_.start[c] = compiler_.CompileBody(b, Ctx::kConst, c, false);
     }
     for (size_t c = 0; c < p_.comps.size(); ++c) {
       if (p_.comps[c].kind == Component::kModel || p_.start[c]) continue;
@@ -464,342 +376,23 @@ class Resolver {
 
   void WarnUnused() {
     for (const auto& prm : f_.params) {
-      const ParamInfo& info = params_[prm.name.text];
+      const Scope::Param& info = scope_.params[prm.name.text];
       if (!info.used)
         sink_.Report(diag::Warning(prm.name.loc, "unused-parameter", "parameter '" + prm.name.text + "' is never used"));
     }
     for (const auto& l : f_.lets)
-      if (!lets_[l.name.text].used)
+      if (!scope_.lets[l.name.text].used)
         sink_.Report(diag::Warning(l.name.loc, "unused-let", "'" + l.name.text + "' is never used"));
-  }
-
-  // ---- Bodies -----------------------------------------------------------------------------
-  // target: the component whose values the distributions range over; -1 for a reward (numbers).
-  CBody CompileBody(const ast::Body& b, Ctx ctx, int target, bool reward) {
-    CBody out;
-    out.loc = b.loc;
-    out.is_block = b.is_block;
-    if (b.is_block) {
-      const ast::Rule* otherwise = nullptr;
-      for (const auto& r : b.rules) {
-        CRule cr;
-        cr.loc = r.loc;
-        if (r.condition) {
-          if (otherwise) FailWithNote(r.loc, "a case after 'otherwise' can never apply", otherwise->loc, "'otherwise' is here");
-          CExpr c = Compile(*r.condition, ctx, nullptr);
-          if (c.type.kind != Type::kBool)
-            Fail(r.condition->begin, "a condition must be a bool, not " + TypeName(c.type));
-          cr.condition_text = r.condition->text;
-          out.uses_next = out.uses_next || c.uses_next;
-          cr.condition = std::move(c);
-        } else {
-          if (otherwise) FailWithNote(r.loc, "a second 'otherwise'", otherwise->loc, "the first one is here");
-          otherwise = &r;
-        }
-        cr.body.push_back(CompileBody(r.body, ctx, target, reward));
-        out.uses_next = out.uses_next || cr.body[0].uses_next;
-        out.rules.push_back(std::move(cr));
-      }
-      return out;
-    }
-    const ast::Dist& d = b.dist;
-    out.dist.loc = d.loc;
-    if (reward) {
-      if (d.kind != ast::Dist::Kind::kValue)
-        Fail(d.loc, "a reward or cost is a number, not a distribution");
-      CExpr v = Compile(*d.value, ctx, nullptr);
-      if (!v.type.numeric()) Fail(d.value->loc, "a reward or cost must be a number, not " + TypeName(v.type));
-      out.uses_next = v.uses_next;
-      out.dist.kind = CDist::kValue;
-      out.dist.value = std::move(v);
-      out.dist.value_loc = d.value->begin;
-      return out;
-    }
-    const Component& tc = p_.comps[target];
-    switch (d.kind) {
-      case ast::Dist::Kind::kUniform:
-        out.dist.kind = CDist::kUniform;
-        break;
-      case ast::Dist::Kind::kValue:
-        out.dist.kind = CDist::kValue;
-        out.dist.value = CompileValue(*d.value, ctx, tc);
-        out.dist.value_loc = d.value->begin;
-        out.uses_next = out.dist.value.uses_next;
-        break;
-      case ast::Dist::Kind::kLiteral:
-        out.dist.kind = CDist::kLiteral;
-        for (const auto& e : d.entries) {
-          CDist::Entry ce;
-          ce.value = CompileValue(*e.value, ctx, tc);
-          ce.probability = Compile(*e.probability, ctx, nullptr);
-          if (!ce.probability.type.numeric())
-            Fail(e.probability->loc, "a probability must be a number, not " + TypeName(ce.probability.type));
-          ce.value_loc = e.value->begin;
-          ce.loc = e.probability->begin;
-          out.uses_next = out.uses_next || ce.value.uses_next || ce.probability.uses_next;
-          out.dist.entries.push_back(std::move(ce));
-        }
-        break;
-    }
-    return out;
-  }
-
-  // A value of component `tc` (a distribution's outcome).
-  CExpr CompileValue(const ast::Expr& e, Ctx ctx, const Component& tc) {
-    const Component* saved = target_;
-    target_ = &tc;
-    CExpr v = Compile(e, ctx, &tc.type);
-    target_ = saved;
-    bool ok = v.type == tc.type || (tc.type.kind == Type::kInt && v.type.kind == Type::kInt);
-    if (!ok) {
-      std::string want = tc.type.kind == Type::kInt ? "an integer" : TypeName(tc.type);
-      Fail(e.begin, "'" + tc.name + "' takes " + want + ", not " + TypeName(v.type) + " ('" + e.text + "')");
-    }
-    return v;
-  }
-
-  // ---- Expressions ------------------------------------------------------------------------
-  bool IsVariable(const ast::Expr& e) const {
-    if (e.kind != ast::Expr::Kind::kName) return true;
-    return params_.count(e.name) || lets_.count(e.name) || ComponentByName(e.name) >= 0 || e.name == p_.robot_name;
-  }
-
-  void CheckCtxState(const ast::Expr& e, Ctx ctx) {
-    if (ctx == Ctx::kConst)
-      Fail(e.loc, "'" + e.name + "' changes with the state; " + CtxWhat(ctx) + " cannot depend on it");
-  }
-
-  CExpr Compile(const ast::Expr& e, Ctx ctx, const Type* hint) {
-    using K = ast::Expr::Kind;
-    switch (e.kind) {
-      case K::kNumber:
-        return Const(e.number, Type{IsIntegral(e.number) && e.text.find_first_of(".eE") == std::string::npos
-                                        ? Type::kInt
-                                        : Type::kReal});
-      case K::kBool:
-        return Const(e.boolean ? 1 : 0, Type{Type::kBool});
-      case K::kName:
-        return CompileName(e, ctx, hint);
-      case K::kNextName: {
-        int c = ComponentByName(e.name);
-        if (c < 0) FailUnknown({e.name, e.loc}, "state factor", ComponentNames());
-        if (ctx != Ctx::kReward)
-          Fail(e.loc, "'" + e.name + "'' (the value after the transition) can only be used in a reward or cost");
-        CExpr x;
-        x.op = CExpr::kNext;
-        x.slot = c;
-        x.value = p_.comps[c].lo;
-        x.type = p_.comps[c].type;
-        x.uses_next = true;
-        return x;
-      }
-      case K::kCall:
-        return CompileCall(e, ctx, hint);
-      case K::kUnary: {
-        CExpr a = Compile(*e.args[0], ctx, nullptr);
-        CExpr x;
-        x.uses_next = a.uses_next;
-        if (e.op == "-") {
-          if (!a.type.numeric()) Fail(e.loc, "'-' needs a number, not " + TypeName(a.type));
-          x.op = CExpr::kNeg;
-          x.type = a.type;
-        } else {
-          if (a.type.kind != Type::kBool) Fail(e.loc, "'not' needs a bool, not " + TypeName(a.type));
-          x.op = CExpr::kNot;
-          x.type = Type{Type::kBool};
-        }
-        x.args.push_back(std::move(a));
-        return Fold(std::move(x));
-      }
-      case K::kBinary:
-        return CompileBinary(e, ctx);
-    }
-    Fail(e.loc, "internal: unknown expression");
-  }
-
-  CExpr Fold(CExpr x) {
-    for (const auto& a : x.args)
-      if (a.op != CExpr::kConst) return x;
-    return Const(Eval(x, Env{}), x.type);
-  }
-
-  CExpr CompileName(const ast::Expr& e, Ctx ctx, const Type* hint) {
-    if (auto it = params_.find(e.name); it != params_.end()) {
-      it->second.used = true;
-      return Const(it->second.value, it->second.type);
-    }
-    if (auto it = lets_.find(e.name); it != lets_.end()) {
-      LetInfo& l = it->second;
-      if (l.compiling) Fail(e.loc, "'" + e.name + "' is defined in terms of itself");
-      l.used = true;
-      l.compiling = true;
-      CExpr v = Compile(*l.decl->value, ctx, hint);
-      l.compiling = false;
-      return v;
-    }
-    for (const auto& prm : f_.params)
-      if (prm.name.text == e.name) Fail(e.loc, "parameter '" + e.name + "' is used before its declaration");
-    int c = ComponentByName(e.name);
-    if (c >= 0) {
-      CheckCtxState(e, ctx);
-      CExpr x;
-      x.op = CExpr::kCur;
-      x.slot = c;
-      x.value = p_.comps[c].lo;
-      x.type = p_.comps[c].type;
-      return x;
-    }
-    if (!p_.robot_name.empty() && e.name == p_.robot_name) {
-      CheckCtxState(e, ctx);
-      CExpr x;
-      x.op = CExpr::kAction;
-      x.type = Type{Type::kEnum, robot_set_};
-      return x;
-    }
-    if (hint && hint->kind == Type::kEnum) {
-      const auto& ids = p_.enum_sets[hint->enum_set].idents;
-      for (size_t i = 0; i < ids.size(); ++i)
-        if (ids[i] == e.name) return Const(static_cast<double>(i), *hint);
-    }
-    std::vector<std::pair<int, int>> found;
-    for (size_t s = 0; s < p_.enum_sets.size(); ++s)
-      for (size_t i = 0; i < p_.enum_sets[s].idents.size(); ++i)
-        if (p_.enum_sets[s].idents[i] == e.name) found.push_back({static_cast<int>(s), static_cast<int>(i)});
-    if (found.size() == 1) return Const(found[0].second, Type{Type::kEnum, found[0].first});
-    if (found.size() > 1)
-      Fail(e.loc, "'" + e.name + "' is ambiguous: a " + p_.enum_sets[found[0].first].what + " and a " +
-                      p_.enum_sets[found[1].first].what + "; compare it with a factor to say which");
-    FailUnknown({e.name, e.loc}, "name", AllNames());
-  }
-
-  CExpr CompileBinary(const ast::Expr& e, Ctx ctx) {
-    const ast::Expr& l = *e.args[0];
-    const ast::Expr& r = *e.args[1];
-    static const std::map<std::string, CExpr::Op> kOps = {
-        {"+", CExpr::kAdd}, {"-", CExpr::kSub}, {"*", CExpr::kMul}, {"/", CExpr::kDiv},
-        {"==", CExpr::kEq}, {"!=", CExpr::kNe}, {"<", CExpr::kLt},  {"<=", CExpr::kLe},
-        {">", CExpr::kGt},  {">=", CExpr::kGe}, {"and", CExpr::kAnd}, {"or", CExpr::kOr}};
-    CExpr x;
-    x.op = kOps.at(e.op);
-    CExpr a, b;
-    if (x.op == CExpr::kEq || x.op == CExpr::kNe) {
-      // An enumeration value takes its type from the other side: `tiger == left`.
-      if (!IsVariable(l) && IsVariable(r)) {
-        b = Compile(r, ctx, nullptr);
-        a = Compile(l, ctx, &b.type);
-      } else {
-        a = Compile(l, ctx, nullptr);
-        b = Compile(r, ctx, &a.type);
-      }
-      bool ok = (a.type.numeric() && b.type.numeric()) || a.type == b.type;
-      if (!ok)
-        Fail(e.loc, "cannot compare '" + l.text + "' (" + TypeName(a.type) + ") with '" + r.text + "' (" +
-                        TypeName(b.type) + ")");
-      x.type = Type{Type::kBool};
-    } else {
-      a = Compile(l, ctx, nullptr);
-      b = Compile(r, ctx, nullptr);
-      if (x.op == CExpr::kAnd || x.op == CExpr::kOr) {
-        for (const CExpr* s : {&a, &b})
-          if (s->type.kind != Type::kBool)
-            Fail(e.loc, "'" + e.op + "' needs bools, not " + TypeName(s->type) + " ('" + (s == &a ? l.text : r.text) + "')");
-        x.type = Type{Type::kBool};
-      } else {
-        for (const CExpr* s : {&a, &b})
-          if (!s->type.numeric())
-            Fail(e.loc, "'" + e.op + "' needs numbers, not " + TypeName(s->type) + " ('" + (s == &a ? l.text : r.text) + "')");
-        bool cmp = x.op == CExpr::kLt || x.op == CExpr::kLe || x.op == CExpr::kGt || x.op == CExpr::kGe;
-        if (cmp) x.type = Type{Type::kBool};
-        else if (x.op == CExpr::kDiv) x.type = Type{Type::kReal};
-        else x.type = Type{a.type.kind == Type::kInt && b.type.kind == Type::kInt ? Type::kInt : Type::kReal};
-      }
-    }
-    x.uses_next = a.uses_next || b.uses_next;
-    x.args.push_back(std::move(a));
-    x.args.push_back(std::move(b));
-    return Fold(std::move(x));
-  }
-
-  CExpr CompileCall(const ast::Expr& e, Ctx ctx, const Type* hint) {
-    static const std::vector<std::string> kFunctions = {"abs", "clamp", "if", "max", "min"};
-    CExpr x;
-    auto arity = [&](size_t lo, size_t hi) {
-      if (e.args.size() < lo || e.args.size() > hi)
-        Fail(e.loc, "'" + e.name + "' takes " +
-                        (lo == hi ? std::to_string(lo) : std::to_string(lo) + (hi > 100 ? " or more" : " to " + std::to_string(hi))) +
-                        " arguments, not " + std::to_string(e.args.size()));
-    };
-    auto numeric_args = [&]() {
-      bool all_int = true;
-      for (const auto& a : e.args) {
-        CExpr c = Compile(*a, ctx, nullptr);
-        if (!c.type.numeric()) Fail(a->loc, "'" + e.name + "' needs numbers, not " + TypeName(c.type));
-        all_int = all_int && c.type.kind == Type::kInt;
-        x.uses_next = x.uses_next || c.uses_next;
-        x.args.push_back(std::move(c));
-      }
-      return all_int;
-    };
-    if (e.name == "min" || e.name == "max") {
-      arity(2, 1000);
-      x.op = e.name == "min" ? CExpr::kMin : CExpr::kMax;
-      x.type = Type{numeric_args() ? Type::kInt : Type::kReal};
-    } else if (e.name == "abs") {
-      arity(1, 1);
-      x.op = CExpr::kAbs;
-      x.type = Type{numeric_args() ? Type::kInt : Type::kReal};
-    } else if (e.name == "clamp") {
-      arity(1, 3);
-      x.op = CExpr::kClamp;
-      if (e.args.size() == 1) {
-        if (!target_ || target_->type.kind != Type::kInt)
-          Fail(e.loc, "clamp(x) saturates to the range of an integer factor, so it must be the outcome of a "
-                      "distribution over one; elsewhere write clamp(x, lo, hi)");
-        numeric_args();
-        x.args.push_back(Const(target_->lo, Type{Type::kInt}));
-        x.args.push_back(Const(target_->lo + target_->size() - 1, Type{Type::kInt}));
-        x.type = Type{x.args[0].type.kind};
-      } else {
-        if (e.args.size() != 3) Fail(e.loc, "clamp takes 1 argument (the factor's range) or 3 (x, lo, hi)");
-        x.type = Type{numeric_args() ? Type::kInt : Type::kReal};
-      }
-    } else if (e.name == "if") {
-      arity(3, 3);
-      x.op = CExpr::kIf;
-      CExpr c = Compile(*e.args[0], ctx, nullptr);
-      if (c.type.kind != Type::kBool) Fail(e.args[0]->loc, "the condition of 'if' must be a bool, not " + TypeName(c.type));
-      CExpr a = Compile(*e.args[1], ctx, hint);
-      CExpr b = Compile(*e.args[2], ctx, hint ? hint : &a.type);
-      if (a.type.numeric() && b.type.numeric())
-        x.type = Type{a.type.kind == Type::kInt && b.type.kind == Type::kInt ? Type::kInt : Type::kReal};
-      else if (a.type == b.type)
-        x.type = a.type;
-      else
-        Fail(e.loc, "the two branches of 'if' have different types: " + TypeName(a.type) + " and " + TypeName(b.type));
-      x.uses_next = c.uses_next || a.uses_next || b.uses_next;
-      x.args.push_back(std::move(c));
-      x.args.push_back(std::move(a));
-      x.args.push_back(std::move(b));
-    } else {
-      std::string msg = "unknown function '" + e.name + "'";
-      std::string hintmsg = diag::DidYouMean(e.name, kFunctions);
-      msg += hintmsg.empty() ? " (there are abs, clamp, if, max and min)" : "; " + hintmsg;
-      Fail(e.loc, msg);
-    }
-    return Fold(std::move(x));
   }
 
   const ast::File& f_;
   const std::vector<Define>& defines_;
   diag::Sink& sink_;
   Program p_;
-  std::map<std::string, Loc> globals_;
-  std::map<std::string, ParamInfo> params_;
-  std::map<std::string, LetInfo> lets_;
+  Scope scope_;
+  ExprCompiler compiler_;
   std::vector<Component> factor_comps_;
   const ast::Agent* human_ = nullptr;
-  int robot_set_ = -1;
-  const Component* target_ = nullptr;
 };
 
 }  // namespace
@@ -807,7 +400,7 @@ class Resolver {
 diag::Expected<Program> Resolve(const ast::File& file, const std::vector<Define>& defines, diag::Sink& sink) {
   try {
     return Resolver(file, defines, sink).Run();
-  } catch (Failure& f) {
+  } catch (ResolveError& f) {
     return std::move(f.d);
   }
 }
