@@ -358,134 +358,169 @@ PruneResult Prune(const Candidates& cand, const std::vector<Eigen::VectorXd>& se
 
 namespace {
 
-// Pointwise dominance, then Lark's filter, in one piece.
-PruneResult PruneWhole(const Candidates& cand, const std::vector<Eigen::VectorXd>& seeds,
-                       PruneContext& ctx) {
-  const int n = cand.size();
-  const int S = cand.dim();
-  PruneResult out;
-  if (n == 0) return out;
+// The winners of one prune: the candidates kept so far, each with the belief it won at and its
+// values (|S| each, contiguous, as the dominance LP reads them), and every candidate's state.
+// Adding a winner adds it to the LP's competitors.
+class WinnerSet {
+ public:
+  WinnerSet(const Candidates& cand, DominanceLp& lp)
+      : cand_(cand), lp_(lp), S_(cand.dim()), state_(static_cast<size_t>(cand.size()), kUndecided) {
+    lp_.Reset(S_);
+  }
+  bool undecided(int i) const { return state_[i] == kUndecided; }
+  bool winner(int i) const { return state_[i] == kWinner; }
+  bool discarded(int i) const { return state_[i] == kDiscarded; }
+  void Discard(int i) { state_[i] = kDiscarded; }
 
-  enum : char { kUndecided = 0, kWinner = 1, kDiscarded = 2 };
-  std::vector<char> state(n, kUndecided);
-  std::vector<int> winners;
-  std::vector<double> wvals;  // winners' values, S per winner
-  std::vector<Eigen::VectorXd> witness;
-  if (ctx.stop && ctx.stop->ShouldStop()) {
-    out.stopped = true;
+  /// Candidate j wins at belief b.
+  void Add(int j, const Eigen::VectorXd& b) {
+    state_[j] = kWinner;
+    winners_.push_back(j);
+    witnesses_.push_back(b);
+    const size_t off = values_.size();
+    values_.resize(off + S_);
+    cand_.Get(j, values_.data() + off);
+    lp_.AddCompetitor(values_.data() + off);
+  }
+
+  /// Some winner is at least c - tolerance in every state.
+  bool Dominates(const double* c, double tolerance) const {
+    for (size_t w = 0; w < winners_.size(); ++w)
+      if (PointwiseDominates(values_.data() + w * S_, c, S_, tolerance)) return true;
+    return false;
+  }
+
+  /// The best winner's value at b.
+  double BestValueAt(const Eigen::VectorXd& b) const {
+    double best = -std::numeric_limits<double>::infinity();
+    for (size_t w = 0; w < winners_.size(); ++w)
+      best = std::max(best, Eigen::Map<const Eigen::VectorXd>(values_.data() + w * S_, S_).dot(b));
+    return best;
+  }
+
+  /// The winners in ascending candidate order (independent of the order of discovery), with
+  /// their witnesses.
+  PruneResult Take() {
+    std::vector<int> order(winners_.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+    std::sort(order.begin(), order.end(), [&](int x, int y) { return winners_[x] < winners_[y]; });
+    PruneResult out;
+    for (int k : order) {
+      out.kept.push_back(winners_[k]);
+      out.witnesses.push_back(std::move(witnesses_[k]));
+    }
     return out;
   }
-  DominanceLp& lp = *ctx.lp;
-  lp.Reset(S);
-  std::vector<double> buf(S);
-  auto add_winner = [&](int j, const Eigen::VectorXd& b) {
-    state[j] = kWinner;
-    winners.push_back(j);
-    witness.push_back(b);
-    size_t off = wvals.size();
-    wvals.resize(off + S);
-    cand.Get(j, wvals.data() + off);
-    lp.AddCompetitor(wvals.data() + off);
-  };
-  auto dominated_by_winner = [&](const double* c) {
-    for (size_t w = 0; w < winners.size(); ++w)
-      if (PointwiseDominates(wvals.data() + w * S, c, S, ctx.tolerance)) return true;
-    return false;
-  };
 
-  // Seeds: the simplex corners, then the given beliefs (with many states these loops are the
-  // bulk of a prune's work, so they poll the stop too).
+ private:
+  enum : char { kUndecided = 0, kWinner = 1, kDiscarded = 2 };
+  const Candidates& cand_;
+  DominanceLp& lp_;
+  const int S_;
+  std::vector<char> state_;
+  std::vector<int> winners_;
+  std::vector<double> values_;  // winners' values, S per winner
+  std::vector<Eigen::VectorXd> witnesses_;
+};
+
+PruneResult Stopped() {
+  PruneResult out;
+  out.stopped = true;
+  return out;
+}
+
+// The winners that need no LP: the best candidate at each simplex corner, then at each given
+// belief. With many states these loops are the bulk of a prune's work, so they poll the stop
+// (false: stopped).
+bool SeedWinners(const Candidates& cand, const std::vector<Eigen::VectorXd>& seeds, const PruneContext& ctx,
+                 WinnerSet& w) {
+  const int S = cand.dim();
   auto stopped = [&](int k) { return k % 64 == 63 && ctx.stop && ctx.stop->ShouldStop(); };
   for (int s = 0; s < S; ++s) {
-    if (stopped(s)) {
-      out.stopped = true;
-      return out;
-    }
-    int j = cand.BestAtCorner(s);
-    if (state[j] != kWinner) add_winner(j, Eigen::VectorXd::Unit(S, s));
+    if (stopped(s)) return false;
+    const int j = cand.BestAtCorner(s);
+    if (!w.winner(j)) w.Add(j, Eigen::VectorXd::Unit(S, s));
   }
   for (size_t k = 0; k < seeds.size(); ++k) {
     const auto& b = seeds[k];
-    if (stopped(static_cast<int>(k))) {
-      out.stopped = true;
-      return out;
-    }
+    if (stopped(static_cast<int>(k))) return false;
     if (b.size() != S) continue;
-    int j = cand.BestAt(b);
-    if (state[j] != kWinner) add_winner(j, b);
+    const int j = cand.BestAt(b);
+    if (!w.winner(j)) w.Add(j, b);
   }
+  return true;
+}
 
-  // Pointwise dominance among all candidates when there are few (a vector equal to another
-  // within the tolerance keeps the lower index).
-  if (n <= 256) {
-    Eigen::MatrixXd all(S, n);
-    for (int i = 0; i < n; ++i) cand.Get(i, all.col(i).data());
-    for (int i = 0; i < n; ++i) {
-      if (state[i] != kUndecided) continue;
-      const double* c = all.col(i).data();
-      for (int j = 0; j < n; ++j) {
-        if (j == i || state[j] == kDiscarded) continue;
-        const double* u = all.col(j).data();
-        if (!PointwiseDominates(u, c, S, ctx.tolerance)) continue;
-        if (state[j] != kWinner && i < j && PointwiseDominates(c, u, S, ctx.tolerance)) continue;
-        state[i] = kDiscarded;
-        break;
-      }
+// Pointwise dominance among all candidates (when there are few): an undecided candidate that
+// another one not discarded dominates within the tolerance is discarded; of two equal within
+// the tolerance the lower index stays.
+void DiscardDominated(const Candidates& cand, double tolerance, WinnerSet& w) {
+  const int n = cand.size(), S = cand.dim();
+  Eigen::MatrixXd all(S, n);
+  for (int i = 0; i < n; ++i) cand.Get(i, all.col(i).data());
+  for (int i = 0; i < n; ++i) {
+    if (!w.undecided(i)) continue;
+    const double* c = all.col(i).data();
+    for (int j = 0; j < n; ++j) {
+      if (j == i || w.discarded(j)) continue;
+      const double* u = all.col(j).data();
+      if (!PointwiseDominates(u, c, S, tolerance)) continue;
+      if (!w.winner(j) && i < j && PointwiseDominates(c, u, S, tolerance)) continue;
+      w.Discard(i);
+      break;
     }
   }
+}
 
-  // Lark's filter.
+// Lark's filter: each undecided candidate is kept when the LP finds a belief where it beats
+// every winner by more than the tolerance; then the best candidate there wins (it may be a later
+// one, and the candidate is tested again against the larger set). False: stopped.
+bool LarkFilter(const Candidates& cand, PruneContext& ctx, WinnerSet& w) {
+  const int n = cand.size(), S = cand.dim();
+  DominanceLp& lp = *ctx.lp;
+  std::vector<double> buf(S);
   for (int i = 0; i < n; ++i) {
-    if (state[i] != kUndecided) continue;
+    if (!w.undecided(i)) continue;
     cand.Get(i, buf.data());
     const double* c = buf.data();
     Eigen::Map<const Eigen::VectorXd> cv(c, S);
-    while (state[i] == kUndecided) {
-      if (ctx.stop && ctx.stop->ShouldStop()) {
-        out.stopped = true;
-        return out;
-      }
-      if (dominated_by_winner(c)) {
-        state[i] = kDiscarded;
+    while (w.undecided(i)) {
+      if (ctx.stop && ctx.stop->ShouldStop()) return false;
+      if (w.Dominates(c, ctx.tolerance)) {
+        w.Discard(i);
         break;
       }
       LpResult r = lp.Maximize(c, ctx.tolerance);
       ++ctx.lps;
       if (!r.beats) {
-        state[i] = kDiscarded;
+        w.Discard(i);
         break;
       }
       const Eigen::VectorXd& b = r.belief;
-      if (!lp.exact()) {
-        // Recompute the margin at the LP's belief; a floating-point LP may overstate it.
-        double best_w = -std::numeric_limits<double>::infinity();
-        for (size_t w = 0; w < winners.size(); ++w)
-          best_w = std::max(best_w, Eigen::Map<const Eigen::VectorXd>(wvals.data() + w * S, S).dot(b));
-        if (cv.dot(b) - best_w <= ctx.tolerance) {
-          state[i] = kDiscarded;
-          break;
-        }
+      // Recompute the margin at the LP's belief; a floating-point LP may overstate it.
+      if (!lp.exact() && cv.dot(b) - w.BestValueAt(b) <= ctx.tolerance) {
+        w.Discard(i);
+        break;
       }
       // Every candidate before i is decided: a winner is beaten at b, and a discarded one is
       // within the tolerance of the winners, so neither is best there.
-      int j = cand.BestAtFrom(b, i);
-      if (j == i || state[j] != kUndecided) {
-        add_winner(i, b);
-      } else {
-        add_winner(j, b);  // and test i again against the larger set
-      }
+      const int j = cand.BestAtFrom(b, i);
+      w.Add(j == i || !w.undecided(j) ? i : j, b);  // j: and test i again against the larger set
     }
   }
+  return true;
+}
 
-  // Ascending order, independent of the order of discovery.
-  std::vector<int> order(winners.size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  std::sort(order.begin(), order.end(), [&](int x, int y) { return winners[x] < winners[y]; });
-  for (int k : order) {
-    out.kept.push_back(winners[k]);
-    out.witnesses.push_back(witness[k]);
-  }
-  return out;
+// Pointwise dominance, then Lark's filter: seed winners, discard dominated candidates, filter.
+PruneResult PruneWhole(const Candidates& cand, const std::vector<Eigen::VectorXd>& seeds,
+                       PruneContext& ctx) {
+  if (cand.size() == 0) return PruneResult{};
+  if (ctx.stop && ctx.stop->ShouldStop()) return Stopped();
+  WinnerSet w(cand, *ctx.lp);
+  if (!SeedWinners(cand, seeds, ctx, w)) return Stopped();
+  if (cand.size() <= 256) DiscardDominated(cand, ctx.tolerance, w);
+  if (!LarkFilter(cand, ctx, w)) return Stopped();
+  return w.Take();
 }
 
 }  // namespace
