@@ -548,111 +548,130 @@ class Parser {
     }
   }
 
-  // T: and O: in all their forms. For O the "rows" are end states s' and the columns observations.
+  // What one T: or O: entry writes: a matrix (T: or O:) for a range of actions. For O the "rows"
+  // are end states s' and the columns observations.
+  struct MatrixEntry {
+    bool is_t;
+    const char* kw;  // "T" or "O"
+    std::vector<std::unique_ptr<SparseBuilder>>* builders;
+    int32_t C;       // columns: end states (T) or observations (O)
+    int32_t a0, a1;  // actions
+    uint64_t off;    // the entry's offset, for errors and Budget
+    uint64_t actions() const { return static_cast<uint64_t>(a1 - a0); }
+    void Set(int32_t r, int32_t c, double p) const {
+      for (int32_t a = a0; a < a1; ++a) (*builders)[a]->Set(r, c, p);
+    }
+    void ClearRows(int32_t r0, int32_t r1) const {
+      for (int32_t a = a0; a < a1; ++a)
+        for (int32_t r = r0; r < r1; ++r) (*builders)[a]->ClearRow(r);
+    }
+  };
+
+  // T: and O: in all their forms: `T: a` + a whole matrix, `T: a : s : s' p` (one entry),
+  // `T: a : s` + a row. Each action/row it writes remembers the entry (last_T_, last_O_: a row
+  // that fails validation points at it).
   void ParseMatrixEntry(bool is_t) {
-    const uint64_t off = tok().offset;
-    const char* kw = is_t ? "T" : "O";
-    auto& builders = is_t ? T_ : O_;
+    MatrixEntry e{is_t, is_t ? "T" : "O", is_t ? &T_ : &O_, is_t ? states_.count : obs_.count, 0, 0, tok().offset};
     auto& last = is_t ? last_T_ : last_O_;
-    const NameSet& cols = is_t ? states_ : obs_;
-    const int32_t C = cols.count;
     Advance();
     ExpectColon(is_t ? "'T'" : "'O'");
     // Not a structured binding: clang 14 cannot capture one in a lambda (C++20).
     const std::pair<int32_t, int32_t> a_range = Range(Ref(actions_), A_);
-    const int32_t a0 = a_range.first, a1 = a_range.second;
-    const uint64_t na = static_cast<uint64_t>(a1 - a0);
+    e.a0 = a_range.first;
+    e.a1 = a_range.second;
     auto mark = [&](int32_t r0, int32_t r1) {
-      for (int32_t a = a0; a < a1; ++a)
-        for (int32_t r = r0; r < r1; ++r) last[Index(a, r)] = off;
+      for (int32_t a = e.a0; a < e.a1; ++a)
+        for (int32_t r = r0; r < r1; ++r) last[Index(a, r)] = e.off;
     };
     if (tok().kind != Tok::kColon) {
-      // A whole matrix: uniform, identity (T only) or S x C probabilities.
       mark(0, S_);
-      for (int32_t a = a0; a < a1; ++a) builders[a]->ClearAll();
-      if (IsIdent("uniform")) {
-        Budget(na * S_ * C, off);
-        for (int32_t a = a0; a < a1; ++a)
-          for (int32_t r = 0; r < S_; ++r)
-            for (int32_t c = 0; c < C; ++c) builders[a]->Set(r, c, 1.0 / C);
-        Advance();
-      } else if (IsIdent("identity")) {
-        if (!is_t) Fail(tok().offset, "'identity' is only allowed for T: matrices");
-        Budget(na * S_, off);
-        for (int32_t a = a0; a < a1; ++a)
-          for (int32_t r = 0; r < S_; ++r) builders[a]->Set(r, r, 1.0);
-        Advance();
-      } else {
-        if (IsIdent("reset")) Fail(tok().offset, "'reset' is only allowed for a T: row ('T: a : s reset')");
-        const uint64_t n = static_cast<uint64_t>(S_) * C;
-        Budget(na * n, off);
-        ReadProbs(off, 0, n,[&] { return std::string("this " + std::string(kw) + ": matrix takes " + std::to_string(S_) + "x" + std::to_string(C) + " = " +
-                      std::to_string(n) + " probabilities"); },
-                  [&](uint64_t k, double p) {
-                    const int32_t r = static_cast<int32_t>(k / C), c = static_cast<int32_t>(k % C);
-                    for (int32_t a = a0; a < a1; ++a) builders[a]->Set(r, c, p);
-                  });
-        return;
-      }
-      NoMore([&] { return std::string("this " + std::string(kw) + ": matrix is complete"); });
+      ParseWholeMatrix(e);
       return;
     }
     Advance();
     const std::pair<int32_t, int32_t> r_range = Range(Ref(states_), S_);
-    const int32_t r0 = r_range.first, r1 = r_range.second;
-    const uint64_t nr = static_cast<uint64_t>(r1 - r0);
-    mark(r0, r1);
+    mark(r_range.first, r_range.second);
     if (tok().kind == Tok::kColon) {
       Advance();
-      const int32_t c = Ref(cols);
-      const double p = Prob();
-      if (c == kAny) {  // a whole row set to p
-        for (int32_t a = a0; a < a1; ++a)
-          for (int32_t r = r0; r < r1; ++r) builders[a]->ClearRow(r);
-        if (p != 0.0) {
-          Budget(na * nr * C, off);
-          for (int32_t a = a0; a < a1; ++a)
-            for (int32_t r = r0; r < r1; ++r)
-              for (int32_t cc = 0; cc < C; ++cc) builders[a]->Set(r, cc, p);
-        }
-      } else {
-        Budget(na * nr, off);
-        for (int32_t a = a0; a < a1; ++a)
-          for (int32_t r = r0; r < r1; ++r) builders[a]->Set(r, c, p);
-      }
-      NoMore([&] { return std::string(std::string("a single '") + kw + ": a : " + (is_t ? "s : s'" : "s' : o") +
-             "' entry takes one probability"); });
+      ParseSingleEntry(e, r_range.first, r_range.second);
       return;
     }
-    // A row: uniform, reset (T only) or C probabilities.
-    for (int32_t a = a0; a < a1; ++a)
-      for (int32_t r = r0; r < r1; ++r) builders[a]->ClearRow(r);
+    ParseRows(e, r_range.first, r_range.second);
+  }
+
+  // `T: a` + uniform, identity (T only) or S x C probabilities.
+  void ParseWholeMatrix(const MatrixEntry& e) {
+    for (int32_t a = e.a0; a < e.a1; ++a) (*e.builders)[a]->ClearAll();
+    const int32_t C = e.C;
     if (IsIdent("uniform")) {
-      Budget(na * nr * C, off);
-      for (int32_t a = a0; a < a1; ++a)
-        for (int32_t r = r0; r < r1; ++r)
-          for (int32_t c = 0; c < C; ++c) builders[a]->Set(r, c, 1.0 / C);
+      Budget(e.actions() * S_ * C, e.off);
+      for (int32_t r = 0; r < S_; ++r)
+        for (int32_t c = 0; c < C; ++c) e.Set(r, c, 1.0 / C);
       Advance();
-      NoMore([&] { return std::string("this " + std::string(kw) + ": row is complete"); });
+    } else if (IsIdent("identity")) {
+      if (!e.is_t) Fail(tok().offset, "'identity' is only allowed for T: matrices");
+      Budget(e.actions() * S_, e.off);
+      for (int32_t r = 0; r < S_; ++r) e.Set(r, r, 1.0);
+      Advance();
+    } else {
+      if (IsIdent("reset")) Fail(tok().offset, "'reset' is only allowed for a T: row ('T: a : s reset')");
+      const uint64_t n = static_cast<uint64_t>(S_) * C;
+      Budget(e.actions() * n, e.off);
+      ReadProbs(e.off, 0, n,[&] { return std::string("this " + std::string(e.kw) + ": matrix takes " + std::to_string(S_) + "x" + std::to_string(C) + " = " +
+                    std::to_string(n) + " probabilities"); },
+                [&](uint64_t k, double p) { e.Set(static_cast<int32_t>(k / C), static_cast<int32_t>(k % C), p); });
+      return;
+    }
+    NoMore([&] { return std::string("this " + std::string(e.kw) + ": matrix is complete"); });
+  }
+
+  // `T: a : s : s' p`: one probability, for a column or (`*`) a whole row.
+  void ParseSingleEntry(const MatrixEntry& e, int32_t r0, int32_t r1) {
+    const uint64_t nr = static_cast<uint64_t>(r1 - r0);
+    const int32_t c = Ref(e.is_t ? states_ : obs_);
+    const double p = Prob();
+    if (c == kAny) {  // a whole row set to p
+      e.ClearRows(r0, r1);
+      if (p != 0.0) {
+        Budget(e.actions() * nr * e.C, e.off);
+        for (int32_t r = r0; r < r1; ++r)
+          for (int32_t cc = 0; cc < e.C; ++cc) e.Set(r, cc, p);
+      }
+    } else {
+      Budget(e.actions() * nr, e.off);
+      for (int32_t r = r0; r < r1; ++r) e.Set(r, c, p);
+    }
+    NoMore([&] { return std::string(std::string("a single '") + e.kw + ": a : " + (e.is_t ? "s : s'" : "s' : o") +
+           "' entry takes one probability"); });
+  }
+
+  // `T: a : s` + uniform, reset (T only) or C probabilities.
+  void ParseRows(const MatrixEntry& e, int32_t r0, int32_t r1) {
+    const uint64_t nr = static_cast<uint64_t>(r1 - r0);
+    e.ClearRows(r0, r1);
+    if (IsIdent("uniform")) {
+      Budget(e.actions() * nr * e.C, e.off);
+      for (int32_t r = r0; r < r1; ++r)
+        for (int32_t c = 0; c < e.C; ++c) e.Set(r, c, 1.0 / e.C);
+      Advance();
+      NoMore([&] { return std::string("this " + std::string(e.kw) + ": row is complete"); });
       return;
     }
     if (IsIdent("reset")) {
-      if (!is_t) Fail(tok().offset, "'reset' is only allowed for T: rows");
-      Budget(na * nr * S_, off);
-      for (int32_t a = a0; a < a1; ++a)
-        for (int32_t r = r0; r < r1; ++r)
-          for (int32_t c = 0; c < S_; ++c) builders[a]->Set(r, c, start_[c]);
+      if (!e.is_t) Fail(tok().offset, "'reset' is only allowed for T: rows");
+      Budget(e.actions() * nr * S_, e.off);
+      for (int32_t r = r0; r < r1; ++r)
+        for (int32_t c = 0; c < S_; ++c) e.Set(r, c, start_[c]);
       Advance();
       NoMore([&] { return std::string("this T: row is complete"); });
       return;
     }
     if (IsIdent("identity")) Fail(tok().offset, "'identity' is only allowed for a whole T: matrix ('T: a identity')");
-    Budget(na * nr * C, off);
-    ReadProbs(off, 0, static_cast<uint64_t>(C),[&] { return std::string("this " + std::string(kw) + ": row takes " + std::to_string(C) + " probabilities (one per " +
-                  (is_t ? "end state" : "observation") + ")"); },
+    Budget(e.actions() * nr * e.C, e.off);
+    ReadProbs(e.off, 0, static_cast<uint64_t>(e.C),[&] { return std::string("this " + std::string(e.kw) + ": row takes " + std::to_string(e.C) + " probabilities (one per " +
+                  (e.is_t ? "end state" : "observation") + ")"); },
               [&](uint64_t k, double p) {
-                for (int32_t a = a0; a < a1; ++a)
-                  for (int32_t r = r0; r < r1; ++r) builders[a]->Set(r, static_cast<int32_t>(k), p);
+                for (int32_t r = r0; r < r1; ++r) e.Set(r, static_cast<int32_t>(k), p);
               });
   }
 
