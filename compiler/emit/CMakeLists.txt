@@ -16,7 +16,7 @@ add_library(ipomdpc_emit_pomdp STATIC pomdp_writer.cpp)
 target_link_libraries(ipomdpc_emit_pomdp PUBLIC ipomdpc_ir PRIVATE ipomdpc_warnings)
 
 if(IPOMDPC_BUILD_TESTS)
-  ipomdpc_add_test(emit_test SOURCES emit_test.cpp LIBS ipomdpc_emit ipomdpc_runtime)
+  ipomdpc_add_test(emit_test SOURCES emit_test.cpp LIBS ipomdpc_emit ipomdpc_runtime ipomdpc_test_support)
   ipomdpc_add_test(emit_depfile_test SOURCES depfile_test.cpp LIBS ipomdpc_emit)
 endif()
 

@@ -9,6 +9,7 @@
 #include "emit/names.hpp"
 #include "emit/table_layout.hpp"
 #include "ipomdp/table.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::emit {
 namespace {
@@ -116,27 +117,11 @@ TEST(TableLayout, AutoPacksOnlyWhenSmaller) {
   EXPECT_EQ(LayOut(v, 12, Layout::kAuto).bytes(), 150u + 3u);
 }
 
-// Tiger-shaped fixture: 2 states, 3 actions, 2 observations, a 3-node graph.
+// tiger.95 (tests/support) with a 3-node graph.
 struct Fixture {
-  ir::Model m;
+  ir::Model m = support::Tiger95();
   core::PolicyGraph g;
   Fixture() {
-    m.name = "tiger.95";
-    m.format = "pomdp";
-    m.discount = 0.95;
-    m.states = {"tiger-left", "tiger-right"};
-    m.actions = {"listen", "open-left", "open-right"};
-    m.observations = {"tiger-left", "tiger-right"};
-    for (int a = 0; a < 3; ++a) {
-      ir::SparseMatrix T(2, 2), O(2, 2);
-      std::vector<ir::Triplet> t = {{0, 0, 1}, {1, 1, 1}}, o = {{0, 0, 0.85}, {0, 1, 0.15}, {1, 0, 0.15}, {1, 1, 0.85}};
-      T.setFromTriplets(t.begin(), t.end());
-      O.setFromTriplets(o.begin(), o.end());
-      m.T.push_back(T);
-      m.O.push_back(O);
-    }
-    m.R = Eigen::MatrixXd::Zero(2, 3);
-    m.start = Eigen::Vector2d(0.5, 0.5);
     g.num_observations = 2;
     g.start = 0;
     g.action = {0, 2, 1};

@@ -16,18 +16,14 @@
 
 #include "ir/model.hpp"
 #include "sema/lower.hpp"
+#include "support/files.hpp"
 
 namespace ipomdpc {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadAll(const fs::path& p) { return support::ReadFile(p); }
 
 std::string Outcome(const std::string& path, bool* failed) {
   diag::Sink sink;

@@ -15,13 +15,6 @@ namespace ipomdpc::support {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 double ProcessTreeCpuSeconds(pid_t pid) {
   const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
   auto read_stat = [&](pid_t p, bool with_children) -> double {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "support/files.hpp"
+
 namespace ipomdpc::support {
 
 struct CliOptions {
@@ -40,9 +42,6 @@ CliRun RunShell(const std::string& command_line, const CliOptions& opts = {});
 /// CPU seconds used so far by process `pid` (user + system, with its reaped children) and by its
 /// live children (the NLP's Ipopt process), from /proc; -1 when unreadable.
 double ProcessTreeCpuSeconds(pid_t pid);
-
-/// A file's whole content ("" when unreadable).
-std::string ReadFile(const std::filesystem::path& path);
 
 #ifdef IPOMDPC_BINARY
 /// Runs `ipomdpc ARGS`, ARGS passed through the shell.

@@ -7,8 +7,7 @@ add_library(ipomdpc_parse_cassandra STATIC
 )
 target_link_libraries(ipomdpc_parse_cassandra PUBLIC ipomdpc_ir PRIVATE ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
-  # One CTest entry per test file.
   foreach(t lexer parser sparse_builder bad_inputs)
-    ipomdpc_add_test(parse_cassandra_${t}_test SOURCES ${t}_test.cpp LIBS ipomdpc_parse_cassandra)
+    ipomdpc_add_test(parse_cassandra_${t}_test SOURCES ${t}_test.cpp LIBS ipomdpc_parse_cassandra ipomdpc_test_support)
   endforeach()
 endif()

@@ -13,18 +13,14 @@
 #include <sstream>
 
 #include "parse/cassandra/parser.hpp"
+#include "support/files.hpp"
 
 namespace ipomdpc::parse {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadAll(const fs::path& p) { return support::ReadFile(p); }
 
 // All diagnostics (warnings first, as they arise), then the error.
 std::string Outcome(diag::Sink& sink, const diag::Expected<ir::Model>& m) {
