@@ -24,9 +24,8 @@ void AddBoundsCommand(CLI::App& app) {
     bool json = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_flag("--json", args->json, "Print a JSON object instead of text");
-  AddModelFlags(cmd, args->model);
+  AddModelFlags(cmd, args->model, "MODEL");
   cmd->callback([args] {
     int exit_code = kExitOk;
     auto model = LoadForCommand(args->model, &exit_code);

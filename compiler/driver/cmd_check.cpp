@@ -8,8 +8,7 @@ namespace ipomdpc::driver {
 void AddCheckCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("check", "Validate a model and print a one-paragraph summary");
   auto model_flags = std::make_shared<ModelFlags>();
-  cmd->add_option("MODEL", model_flags->path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
-  AddModelFlags(cmd, *model_flags);
+  AddModelFlags(cmd, *model_flags, "MODEL");
   cmd->callback([model_flags] {
     int exit_code = kExitOk;
     auto model = LoadForCommand(*model_flags, &exit_code);

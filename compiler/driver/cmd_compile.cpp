@@ -102,7 +102,6 @@ int Run(CompileCommand& c) {
 void AddCompileCommand(CLI::App& app) {
   auto c = std::make_shared<CompileCommand>();
   CLI::App* cmd = app.add_subcommand("compile", "Compile a model into a policy header (C++/C) or a policy graph (JSON/DOT)");
-  cmd->add_option("model", c->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("-o,--output", c->output, "Output file (written atomically, only when its content changes)")->type_name("FILE");
   cmd->add_option("--format", c->format, "Output format")->capture_default_str()->check(CLI::IsMember({"cpp", "c", "json", "dot"}));
   cmd->add_option("--namespace", c->emit.name_space, "C++ namespace of the generated code (default: the model name)");
@@ -127,7 +126,7 @@ void AddCompileCommand(CLI::App& app) {
   cmd->add_option("--trace-episodes", c->trace_opts.episodes, "Trace: episodes")->capture_default_str();
   cmd->add_option("--trace-steps", c->trace_opts.steps, "Trace: steps per episode")->capture_default_str();
   cmd->add_option("--trace-seed", c->trace_opts.seed, "Trace: random seed")->capture_default_str();
-  AddModelFlags(cmd, c->model, /*policy_dump=*/true);
+  AddModelFlags(cmd, c->model, "model", /*policy_dump=*/true);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }
 

@@ -12,10 +12,9 @@ void AddExportCommand(CLI::App& app) {
     std::string format = "pomdp", output;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("--format", args->format, "Output format")->check(CLI::IsMember({"pomdp"}))->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output file ('-' for stdout)")->required();
-  AddModelFlags(cmd, args->model);
+  AddModelFlags(cmd, args->model, "MODEL");
   cmd->callback([args] {
     int exit_code = kExitOk;
     auto model = LoadForCommand(args->model, &exit_code);

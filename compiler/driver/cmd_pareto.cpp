@@ -75,7 +75,6 @@ void AddParetoCommand(CLI::App& app) {
   auto c = std::make_shared<ParetoCommand>();
   CLI::App* cmd =
       app.add_subcommand("pareto", "Certified value against policy-graph node budget (BPI + controller NLP)");
-  cmd->add_option("model", c->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("--max-nodes", c->budgets, "Node budgets, comma-separated")
       ->delimiter(',')
       ->capture_default_str()
@@ -91,7 +90,7 @@ void AddParetoCommand(CLI::App& app) {
   cmd->add_flag("--json", c->json, "Print JSON: a list of {nodes, value, ...}");
   cmd->add_flag("--timing", c->timing,
                 "Also print wall-clock seconds per budget (output no longer deterministic)");
-  AddModelFlags(cmd, c->model);
+  AddModelFlags(cmd, c->model, "model");
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }
 

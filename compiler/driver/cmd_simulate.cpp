@@ -80,7 +80,6 @@ void AddSimulateCommand(CLI::App& app) {
   auto c = std::make_shared<SimulateCommand>();
   CLI::App* cmd =
       app.add_subcommand("simulate", "Monte Carlo return of a policy with a 95% confidence interval");
-  cmd->add_option("model", c->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   cmd->add_option("--policy", c->policy_path,
                   "Policy: .json (graph or alpha vectors), .alpha, or .pg (with its .alpha)")
       ->required()
@@ -95,7 +94,7 @@ void AddSimulateCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", c->json, "Print JSON");
-  AddModelFlags(cmd, c->model);
+  AddModelFlags(cmd, c->model, "model");
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }
 

@@ -153,11 +153,10 @@ int Run(SolveCommand& c) {
 void AddSolveCommand(CLI::App& app) {
   auto c = std::make_shared<SolveCommand>();
   CLI::App* cmd = app.add_subcommand("solve", "Solve a model and report its value function (alpha vectors, policy graph)");
-  cmd->add_option("model", c->model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   AddSolverFlags(cmd, c->solver);
   cmd->add_flag("--json", c->json, "Print the summary as JSON");
   cmd->add_option("-o,--output", c->output_prefix, "Write PREFIX.alpha, PREFIX.pg and PREFIX.json")->type_name("PREFIX");
-  AddModelFlags(cmd, c->model, /*policy_dump=*/true);
+  AddModelFlags(cmd, c->model, "model", /*policy_dump=*/true);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }
 

@@ -6,7 +6,8 @@
 
 namespace ipomdpc::driver {
 
-void AddModelFlags(CLI::App* cmd, ModelFlags& flags, bool policy_dump) {
+void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& positional, bool policy_dump) {
+  cmd->add_option(positional, flags.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
   pipeline::LoadOptions& opts = flags.load;
   cmd->add_option("--tolerance", opts.tolerance, "How far a probability row may be from summing to 1")
       ->capture_default_str()

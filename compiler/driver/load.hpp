@@ -4,8 +4,7 @@
 // diagnostics reported. Typical use in a command:
 //
 //   ModelFlags model;
-//   cmd->add_option("model", model.path, "Model file (.pomdp/.POMDP or .ipomdp)")->required();
-//   AddModelFlags(cmd, model);
+//   AddModelFlags(cmd, model, "model");             // the positional MODEL and the flags
 //   cmd->callback([&] {
 //     int exit_code = kExitOk;
 //     auto m = LoadForCommand(model, &exit_code);   // warnings and the error printed
@@ -31,9 +30,10 @@ struct ModelFlags {
   std::vector<std::string> dump;  ///< --dump stages: "ast", "ir", "policy"
 };
 
-/// Adds --tolerance, --renormalize, -D name=value, --max-memory, -W and --dump (ast and ir; with
-/// `policy_dump` also policy, for the commands that certify a policy graph).
-void AddModelFlags(CLI::App* cmd, ModelFlags& flags, bool policy_dump = false);
+/// Adds the positional model file (named `positional` in the usage line), --tolerance,
+/// --renormalize, -D name=value, --max-memory, -W and --dump (ast and ir; with `policy_dump` also
+/// policy, for the commands that certify a policy graph).
+void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& positional, bool policy_dump = false);
 
 /// The dump hook of --dump: each stage's text to stdout.
 pipeline::Dumps DumpsOf(const ModelFlags& flags);

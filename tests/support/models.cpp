@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "pipeline/load.hpp"
 
 namespace ipomdpc::support {
@@ -50,6 +52,19 @@ ir::Model LoadModel(const std::string& name) {
   auto m = pipeline::LoadModel(ModelPath(name), {}, sink);
   EXPECT_TRUE(m.ok()) << name << ": " << (m.ok() ? "" : diag::Render(m.error()));
   return m.ok() ? std::move(*m) : ir::Model{};
+}
+
+double SetDistance(const core::ValueFunction& x, const core::ValueFunction& y) {
+  auto one_way = [](const core::ValueFunction& p, const core::ValueFunction& q) {
+    double worst = 0;
+    for (const auto& a : p.vectors) {
+      double best = 1e300;
+      for (const auto& b : q.vectors) best = std::min(best, (a.values - b.values).cwiseAbs().maxCoeff());
+      worst = std::max(worst, best);
+    }
+    return worst;
+  };
+  return std::max(one_way(x, y), one_way(y, x));
 }
 
 }  // namespace ipomdpc::support

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <string>
 
+#include "core/value_function.hpp"
 #include "ir/model.hpp"
 
 namespace ipomdpc::support {
@@ -24,5 +25,9 @@ std::string ModelPath(const std::string& name);
 /// The model named as for ModelPath, loaded as `ipomdpc` loads it (validated, default options).
 /// A failed load fails the calling test and returns an empty model.
 ir::Model LoadModel(const std::string& name);
+
+/// The distance between two vector sets: max over each vector of the sup-norm distance to the
+/// nearest vector of the other set, both ways (0 exactly when they hold the same vectors).
+double SetDistance(const core::ValueFunction& x, const core::ValueFunction& y);
 
 }  // namespace ipomdpc::support

@@ -293,9 +293,7 @@ diag::Expected<BpiResult> Finish(const ir::Model& m, const StochasticController&
                                                                  : core::Evaluate(m, res.deterministic, eval);
   if (!dev) return dev.take_error();
   res.deterministic.start = BestNodeAt(dev->V, m.start);
-  res.deterministic.values.clear();
-  for (int n = 0; n < res.deterministic.num_nodes(); ++n)
-    res.deterministic.values.push_back(dev->V.row(n).transpose());
+  SetValues(res.deterministic, dev->V);
   res.deterministic_value = dev->V.row(res.deterministic.start).dot(m.start);
   return res;
 }

@@ -69,6 +69,11 @@ int BestNodeAt(const Eigen::MatrixXd& V, const Eigen::VectorXd& b) {
   return best;
 }
 
+void SetValues(core::PolicyGraph& g, const Eigen::MatrixXd& V) {
+  g.values.clear();
+  for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(V.row(n).transpose());
+}
+
 namespace {
 
 // The belief at which each node is first reached from b0 (breadth-first); empty when unreached.
@@ -129,8 +134,7 @@ core::PolicyGraph Polish(const ir::Model& m, core::PolicyGraph g, const StopCont
     }
     if (!improved) break;
   }
-  g.values.clear();
-  for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(ev->V.row(n).transpose());
+  SetValues(g, ev->V);
   return g;
 }
 
@@ -197,8 +201,7 @@ core::PolicyGraph Grow(const ir::Model& m, core::PolicyGraph g, int max_nodes, c
     }
     if (!grown) break;
   }
-  g.values.clear();
-  for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(ev->V.row(n).transpose());
+  SetValues(g, ev->V);
   return g;
 }
 

@@ -39,6 +39,9 @@ core::PolicyGraph Determinize(const core::StochasticController& c);
 /// Index of the node best at b0 (ties: lowest).
 int BestNodeAt(const Eigen::MatrixXd& V, const Eigen::VectorXd& b);
 
+/// g's node values := the rows of V (nodes x states), e.g. its exact evaluation.
+void SetValues(core::PolicyGraph& g, const Eigen::MatrixXd& V);
+
 /// Deterministic local search: each node reached from b0 is replaced by the best one-step backup
 /// at the belief where it is first reached, kept only when the graph's exact value at b0 rises,
 /// for at most schedule.rounds passes. The start node is the node best at b0. Never lowers the

@@ -151,8 +151,7 @@ void ConsiderWarmStart(const ir::Model& m, const core::PolicyGraph& warm, const 
   } else if (auto dev = core::Evaluate(m, g, EvaluateUnder(stop));
              dev && dev->value_at_start > best.result.deterministic_value) {
     best.result.deterministic_value = dev->value_at_start;
-    g.values.clear();
-    for (int n = 0; n < g.num_nodes(); ++n) g.values.push_back(dev->V.row(n).transpose());
+    SetValues(g, dev->V);
     best.result.deterministic = g;
     best.result.from_warm_start = true;
   }

@@ -27,18 +27,7 @@ SolveResult Solve(const ir::Model& m, const std::string& solver) {
   return std::move(*r);
 }
 
-double SetDistance(const ValueFunction& x, const ValueFunction& y) {
-  auto one_way = [](const ValueFunction& p, const ValueFunction& q) {
-    double worst = 0;
-    for (const auto& a : p.vectors) {
-      double best = 1e300;
-      for (const auto& b : q.vectors) best = std::min(best, (a.values - b.values).cwiseAbs().maxCoeff());
-      worst = std::max(worst, best);
-    }
-    return worst;
-  };
-  return std::max(one_way(x, y), one_way(y, x));
-}
+using support::SetDistance;
 
 struct Case {
   const char* file;

@@ -32,19 +32,7 @@ const SolveResult& ConvergedTiger(const std::string& solver) {
   return it->second;
 }
 
-// Max over a of min over b of sup-norm distance, both ways: the sets are equal up to tol.
-double SetDistance(const ValueFunction& x, const ValueFunction& y) {
-  auto one_way = [](const ValueFunction& p, const ValueFunction& q) {
-    double worst = 0;
-    for (const auto& a : p.vectors) {
-      double best = 1e300;
-      for (const auto& b : q.vectors) best = std::min(best, (a.values - b.values).cwiseAbs().maxCoeff());
-      worst = std::max(worst, best);
-    }
-    return worst;
-  };
-  return std::max(one_way(x, y), one_way(y, x));
-}
+using support::SetDistance;
 
 TEST(ExactSolvers, Registered) {
   auto names = SolverNames();

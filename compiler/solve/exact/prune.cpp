@@ -8,6 +8,17 @@
 
 namespace ipomdpc::solve::exact {
 
+namespace {
+// a > c lexicographically (the first state where they differ decides).
+bool LexGreater(const double* a, const double* c, int rows) {
+  for (int s = 0; s < rows; ++s) {
+    if (a[s] > c[s]) return true;
+    if (a[s] < c[s]) return false;
+  }
+  return false;
+}
+}  // namespace
+
 int LexBestAt(const Eigen::Ref<const Eigen::MatrixXd>& vectors, const Eigen::VectorXd& b) {
   const int n = static_cast<int>(vectors.cols());
   if (n == 0) return -1;
@@ -22,19 +33,7 @@ int LexBestAt(const Eigen::Ref<const Eigen::MatrixXd>& vectors, const Eigen::Vec
   int best = -1;
   for (int i = 0; i < n; ++i) {
     if (v[i] < m - tie) continue;
-    if (best < 0) {
-      best = i;
-      continue;
-    }
-    const double* a = vectors.col(i).data();
-    const double* c = vectors.col(best).data();
-    for (int s = 0; s < rows; ++s) {
-      if (a[s] > c[s]) {
-        best = i;
-        break;
-      }
-      if (a[s] < c[s]) break;
-    }
+    if (best < 0 || LexGreater(vectors.col(i).data(), vectors.col(best).data(), rows)) best = i;
   }
   return best;
 }
@@ -49,19 +48,7 @@ int LexBestAtCorner(const Eigen::Ref<const Eigen::MatrixXd>& vectors, int s) {
   int best = -1;
   for (int i = 0; i < n; ++i) {
     if (vectors(s, i) < m - tie) continue;
-    if (best < 0) {
-      best = i;
-      continue;
-    }
-    const double* a = vectors.col(i).data();
-    const double* c = vectors.col(best).data();
-    for (int r = 0; r < rows; ++r) {
-      if (a[r] > c[r]) {
-        best = i;
-        break;
-      }
-      if (a[r] < c[r]) break;
-    }
+    if (best < 0 || LexGreater(vectors.col(i).data(), vectors.col(best).data(), rows)) best = i;
   }
   return best;
 }
