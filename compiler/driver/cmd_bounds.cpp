@@ -19,13 +19,8 @@ namespace ipomdpc::driver {
 void AddBoundsCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "bounds", "Print bounds on the optimal value at the start belief (MDP, QMDP, FIB, blind policy)");
-  struct Args {
-    ModelFlags model;
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
-  cmd->add_flag("--json", args->json, "Print a JSON object instead of text");
-  AddModelFlags(cmd, args->model, "MODEL");
+  auto args = std::make_shared<ReportFlags>();
+  AddReportFlags(cmd, *args);
   cmd->callback([args] {
     int exit_code = kExitOk;
     auto model = LoadForCommand(args->model, &exit_code);

@@ -17,13 +17,8 @@ std::string NameList(const std::vector<std::string>& names, size_t limit = 20) {
 
 void AddInfoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Print a model's summary (sizes, nonzeros, hash, structure)");
-  struct Args {
-    ModelFlags model;
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
-  cmd->add_flag("--json", args->json, "Print a JSON object instead of text");
-  AddModelFlags(cmd, args->model, "MODEL");
+  auto args = std::make_shared<ReportFlags>();
+  AddReportFlags(cmd, *args);
   cmd->callback([args] {
     int exit_code = kExitOk;
     auto model = LoadForCommand(args->model, &exit_code);

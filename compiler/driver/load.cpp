@@ -44,6 +44,11 @@ void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& position
       ->check(CLI::IsMember(stages));
 }
 
+void AddReportFlags(CLI::App* cmd, ReportFlags& flags) {
+  cmd->add_flag("--json", flags.json, "Print a JSON object instead of text");
+  AddModelFlags(cmd, flags.model, "MODEL");
+}
+
 pipeline::Dumps DumpsOf(const ModelFlags& flags) {
   pipeline::Dumps d;
   for (const std::string& s : flags.dump)

@@ -35,6 +35,14 @@ struct ModelFlags {
 /// policy, for the commands that certify a policy graph).
 void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& positional, bool policy_dump = false);
 
+/// A command that reads one model and prints a report, as text or (--json) as JSON: info, bounds.
+struct ReportFlags {
+  ModelFlags model;
+  bool json = false;
+};
+/// AddModelFlags (positional MODEL) and --json.
+void AddReportFlags(CLI::App* cmd, ReportFlags& flags);
+
 /// The dump hook of --dump: each stage's text to stdout.
 pipeline::Dumps DumpsOf(const ModelFlags& flags);
 
