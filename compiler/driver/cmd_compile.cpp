@@ -16,6 +16,7 @@
 #include "driver/load.hpp"
 #include "driver/solver_flags.hpp"
 #include "emit/depfile.hpp"
+#include "emit/emitters.hpp"
 #include "emit/golden_check.hpp"
 #include "emit/trace_emitter.hpp"
 #include "pipeline/pipeline.hpp"
@@ -40,8 +41,7 @@ pipeline::Options OptionsOf(const CompileCommand& c) {
   o.merge_tolerance = c.solver.MergeTolerance();
   o.dumps = DumpsOf(c.model);
   pipeline::EmitSettings e = c.emit;
-  e.format = c.format == "c" ? emit::Format::kC : c.format == "json" ? emit::Format::kJson
-           : c.format == "dot" ? emit::Format::kDot : emit::Format::kCpp;
+  e.format = emit::EmitterNamed(c.format)->format;  // --format is checked against FormatNames()
   e.runtime = c.runtime == "belief" ? emit::RuntimeKind::kBelief : emit::RuntimeKind::kGraph;
   e.layout = c.layout == "aligned"  ? emit::Layout::kAligned
              : c.layout == "packed" ? emit::Layout::kPacked
@@ -103,7 +103,7 @@ void AddCompileCommand(CLI::App& app) {
   auto c = std::make_shared<CompileCommand>();
   CLI::App* cmd = app.add_subcommand("compile", "Compile a model into a policy header (C++/C) or a policy graph (JSON/DOT)");
   cmd->add_option("-o,--output", c->output, "Output file (written atomically, only when its content changes)")->type_name("FILE");
-  cmd->add_option("--format", c->format, "Output format")->capture_default_str()->check(CLI::IsMember({"cpp", "c", "json", "dot"}));
+  cmd->add_option("--format", c->format, "Output format")->capture_default_str()->check(CLI::IsMember(emit::FormatNames()));
   cmd->add_option("--namespace", c->emit.name_space, "C++ namespace of the generated code (default: the model name)");
   cmd->add_option("--runtime", c->runtime, "graph: policy-graph tables; belief: alpha vectors and the belief update")
       ->capture_default_str()->check(CLI::IsMember({"graph", "belief"}));

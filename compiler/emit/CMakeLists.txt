@@ -1,6 +1,7 @@
 # emit/: text in, text out. The policy graph (and model) -> C++/C headers, JSON, DOT.
 add_library(ipomdpc_emit STATIC
   depfile.cpp
+  emitters.cpp
   golden_check.cpp
   graph_emitters.cpp
   header_emitter.cpp

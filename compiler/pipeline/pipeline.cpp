@@ -6,8 +6,7 @@
 #include <optional>
 
 #include "pipeline/version.hpp"
-#include "emit/graph_emitters.hpp"
-#include "emit/header_emitter.hpp"
+#include "emit/emitters.hpp"
 #include "policy/dump.hpp"
 #include "solve/solver.hpp"
 
@@ -35,11 +34,10 @@ bool Dumps::After(Stage s, const std::function<std::string()>& render) const {
 }
 
 std::string CanonicalOptions(const Options& o, const std::string& solver) {
-  static const char* kFormats[] = {"cpp", "c", "json", "dot"};
   static const char* kLayouts[] = {"auto", "aligned", "packed", "rows"};
   const EmitSettings e = o.emit.value_or(EmitSettings{});
   std::string t;
-  t += fmt::format("format={}\n", kFormats[static_cast<int>(e.format)]);
+  t += fmt::format("format={}\n", emit::EmitterFor(e.format).name);
   t += fmt::format("solver={}\n", solver);
   t += fmt::format("namespace={}\n", e.name_space);
   t += fmt::format("safe-action={}\n", e.safe_action);
@@ -85,13 +83,7 @@ diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Opti
   a.options.runtime = e.runtime;
   a.options.layout = e.layout;
   a.options.belief_scalar = e.belief_scalar;
-  switch (e.format) {
-    case emit::Format::kCpp: return emit::EmitCpp(a);
-    case emit::Format::kC: return emit::EmitC(a);
-    case emit::Format::kJson: return emit::EmitJson(a);
-    case emit::Format::kDot: return emit::EmitDot(a);
-  }
-  return diag::Error("internal: unknown output format");
+  return emit::EmitterFor(e.format).emit(a);
 }
 
 }  // namespace
