@@ -157,83 +157,117 @@ void ConsiderWarmStart(const ir::Model& m, const core::PolicyGraph& warm, const 
   }
 }
 
+// One RunNlp: its settings, the NLP's structure (built on the first restart that runs: for 1920
+// states and observations it takes seconds and 0.5 GB, not worth building past the limit), the
+// QMDP values (on the first belief-grounded start) and the best results so far.
+class NlpRun {
+ public:
+  NlpRun(const ir::Model& m, const SolverOptions& opts, const StopControl& stop, const core::PolicyGraph* warm)
+      : m_(m),
+        co_(opts.controller),
+        stop_(stop),
+        warm_(warm && warm->num_nodes() > 0 ? warm : nullptr),
+        N_(std::max(1, co_.max_nodes.value_or(co_.nlp_max_nodes))),
+        layout_(m, N_),
+        eval_(EvaluateUnder(stop)),  // bounded past the limit
+        progress_(opts.progress) {}
+
+  int nodes() const { return N_; }
+  Best& best() { return best_; }
+
+  // Restart r's start near a deterministic graph: the warm start first (restart 0, its start
+  // node first), then belief-grounded starts (even k), which give the NLP a controller that
+  // already acts on beliefs it can reach, and purely random ones (odd k), for diversity. A
+  // belief-grounded start competes itself (polished), so a restart never returns less than where
+  // it started.
+  core::StochasticController Start(int r, uint64_t seed, NlpRestart& rec) {
+    core::PolicyGraph base;
+    const core::PolicyGraph* basep = nullptr;
+    if (r == 0 && warm_) {
+      base = StartFirst(*warm_, N_);
+      basep = &base;
+    }
+    const int k = r - (warm_ ? 1 : 0);
+    double peak = co_.nlp.random_peak;
+    rec.kind = k < 0 ? "warm" : k % 2 == 0 ? "belief" : "random";
+    if (k >= 0 && k % 2 == 0) {
+      if (qmdp_.size() == 0) qmdp_ = QmdpValues(m_);
+      base = BeliefGroundedController(m_, qmdp_, N_, seed, co_.nlp.belief_walks_per_node);
+      basep = &base;
+      peak = co_.nlp.belief_peak;
+      core::PolicyGraph polished = Polish(m_, base, stop_, co_.polish);
+      auto pev = core::Evaluate(m_, polished, eval_);
+      if (pev) rec.start_value = pev->value_at_start;
+      if (pev) best_.Deterministic(polished, pev->value_at_start);
+    }
+    return RandomController(m_, N_, seed, basep, peak);
+  }
+
+  // Ipopt from c0 with its exact values (a feasible point); the optimum back to a controller,
+  // and its rounding polished, both evaluated exactly and recorded. No solution (Ipopt failed,
+  // or was cut off at the limit) records nothing.
+  std::optional<diag::Diagnostic> Optimize(int r, const core::StochasticController& c0, NlpRestart rec) {
+    auto ev0 = core::Evaluate(m_, c0, eval_);
+    if (!ev0) return ev0.take_error();
+    if (!structure_) structure_ = AnalyzeNlp(m_, N_);
+    auto outcome = SolveNlp(m_, *structure_, layout_.Pack(c0, ev0->V), co_.nlp, stop_);
+    if (!outcome) return outcome.take_error();
+    if (outcome->x.empty()) return std::nullopt;
+    const core::StochasticController c = layout_.Unpack(outcome->x, c0);
+    auto ev = core::Evaluate(m_, c, eval_);
+    if (!ev) return ev.take_error();
+    const double sv = ev->value_at_start;
+    core::PolicyGraph g = Polish(m_, Determinize(c), stop_, co_.polish);
+    auto dev = core::Evaluate(m_, g, eval_);
+    if (!dev) return dev.take_error();
+    progress_.Report("nlp: restart " + std::to_string(r) + ", " + std::to_string(N_) + " nodes, NLP " +
+                         std::to_string(outcome->objective) + ", stochastic " + std::to_string(sv) +
+                         ", deterministic " + std::to_string(dev->value_at_start),
+                     true);
+    best_.result.restarts = r + 1;
+    rec.stochastic_value = sv;
+    rec.deterministic_value = dev->value_at_start;
+    best_.result.log.push_back(rec);
+    if (sv > best_.result.stochastic_value) {
+      best_.result.stochastic_value = sv;
+      best_.result.stochastic = c;
+    }
+    best_.Deterministic(g, dev->value_at_start);
+    return std::nullopt;
+  }
+
+ private:
+  const ir::Model& m_;
+  const ControllerOptions& co_;
+  const StopControl& stop_;
+  const core::PolicyGraph* warm_;  // null: none, or empty
+  const int N_;
+  const VariableLayout layout_;
+  const core::EvaluateOptions eval_;
+  Progress progress_;
+  std::shared_ptr<const NlpStructure> structure_;
+  Eigen::MatrixXd qmdp_;
+  Best best_;
+};
+
 }  // namespace
 
 diag::Expected<NlpResult> RunNlp(const ir::Model& m, const SolverOptions& opts, const StopControl& stop,
                                  const core::PolicyGraph* warm_start) {
   if (m.discount >= 1.0) return diag::Error("nlp needs a discount below 1");
-  const ControllerOptions& co = opts.controller;
-  const NlpSettings& settings = co.nlp;
-  const int N = std::max(1, co.max_nodes.value_or(co.nlp_max_nodes));
-  const VariableLayout layout(m, N);
-  const bool warm = warm_start && warm_start->num_nodes() > 0;
-  // The NLP's sparsity structure, built on the first restart that runs (for 1920 states and
-  // observations it takes seconds and 0.5 GB: not worth building when the limit has passed).
-  std::shared_ptr<const NlpStructure> structure;
-  Progress progress(opts.progress);
-  const core::EvaluateOptions eval = EvaluateUnder(stop);  // bounded past the limit
-  Best best;
+  NlpRun run(m, opts, stop, warm_start);
   core::SplitMix64 root(opts.seed);
-  Eigen::MatrixXd qmdp;  // QMDP values, for belief-grounded starts (computed on first use)
-  for (int r = 0; r < settings.restarts && (!stop.ShouldStop() || (r == 0 && !warm_start)); ++r) {
+  for (int r = 0; r < opts.controller.nlp.restarts && (!stop.ShouldStop() || (r == 0 && !warm_start)); ++r) {
     const uint64_t seed = root.Next();
-    // The start: the warm start first (restart 0), then belief-grounded starts (even k), which
-    // give the NLP a controller that already acts on beliefs it can reach, and purely random
-    // ones (odd k), for diversity. A belief-grounded start competes itself (polished), so a
-    // restart never returns less than where it started.
-    core::PolicyGraph base;
-    const core::PolicyGraph* basep = nullptr;
-    if (r == 0 && warm) {
-      base = StartFirst(*warm_start, N);
-      basep = &base;
-    }
-    const int k = r - (warm ? 1 : 0);
-    double peak = settings.random_peak;
     NlpRestart rec;
-    rec.kind = k < 0 ? "warm" : k % 2 == 0 ? "belief" : "random";
-    if (k >= 0 && k % 2 == 0) {
-      if (qmdp.size() == 0) qmdp = QmdpValues(m);
-      base = BeliefGroundedController(m, qmdp, N, seed, settings.belief_walks_per_node);
-      basep = &base;
-      peak = settings.belief_peak;
-      core::PolicyGraph polished = Polish(m, base, stop, co.polish);
-      auto pev = core::Evaluate(m, polished, eval);
-      if (pev) rec.start_value = pev->value_at_start;
-      if (pev) best.Deterministic(polished, pev->value_at_start);
-    }
-    const core::StochasticController c0 = RandomController(m, N, seed, basep, peak);
-    auto ev0 = core::Evaluate(m, c0, eval);
-    if (!ev0) return ev0.take_error();
-    // Ipopt from the start controller with its exact values (a feasible point).
-    if (!structure) structure = AnalyzeNlp(m, N);
-    auto outcome = SolveNlp(m, *structure, layout.Pack(c0, ev0->V), settings, stop);
-    if (!outcome) return outcome.take_error();
-    if (outcome->x.empty()) continue;
-    // Back to a controller, and its rounding polished; both evaluated exactly.
-    const core::StochasticController c = layout.Unpack(outcome->x, c0);
-    auto ev = core::Evaluate(m, c, eval);
-    if (!ev) return ev.take_error();
-    const double sv = ev->value_at_start;
-    core::PolicyGraph g = Polish(m, Determinize(c), stop, co.polish);
-    auto dev = core::Evaluate(m, g, eval);
-    if (!dev) return dev.take_error();
-    progress.Report("nlp: restart " + std::to_string(r) + ", " + std::to_string(N) + " nodes, NLP " +
-                        std::to_string(outcome->objective) + ", stochastic " + std::to_string(sv) +
-                        ", deterministic " + std::to_string(dev->value_at_start),
-                    true);
-    best.result.restarts = r + 1;
-    rec.stochastic_value = sv;
-    rec.deterministic_value = dev->value_at_start;
-    best.result.log.push_back(rec);
-    if (sv > best.result.stochastic_value) {
-      best.result.stochastic_value = sv;
-      best.result.stochastic = c;
-    }
-    best.Deterministic(g, dev->value_at_start);
+    const core::StochasticController c0 = run.Start(r, seed, rec);
+    if (auto error = run.Optimize(r, c0, rec)) return std::move(*error);
   }
-  if (warm && warm_start->num_nodes() <= N) ConsiderWarmStart(m, *warm_start, co.polish, stop, best);
-  if (best.result.deterministic.num_nodes() == 0) return diag::Error("nlp: Ipopt returned no solution");
-  return std::move(best.result);
+  // The warm start itself competes, so the result is never worse than it.
+  if (warm_start && warm_start->num_nodes() > 0 && warm_start->num_nodes() <= run.nodes())
+    ConsiderWarmStart(m, *warm_start, opts.controller.polish, stop, run.best());
+  if (run.best().result.deterministic.num_nodes() == 0) return diag::Error("nlp: Ipopt returned no solution");
+  return std::move(run.best().result);
 }
 
 }  // namespace ipomdpc::solve::controller
