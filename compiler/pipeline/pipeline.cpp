@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "pipeline/version.hpp"
+#include "core/worker_pool.hpp"
 #include "emit/emitters.hpp"
 #include "policy/dump.hpp"
 #include "solve/solver.hpp"
@@ -123,6 +124,7 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   co.merge_tolerance = o.merge_tolerance;
   co.eval.horizon = so.horizon ? so.horizon : m.horizon;
   co.eval.stop = o.budget ? nullptr : &budget;
+  co.eval.threads = core::ResolveThreads(so.threads);
   auto certified = policy::Certify(m, out.solved, co);
   if (!certified) return certified.take_error();
   out.certified_horizon = co.eval.horizon;

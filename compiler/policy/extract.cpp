@@ -2,25 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <optional>
 
-#include "core/belief_update.hpp"
+#include "ir/belief.hpp"
 #include "core/evaluate.hpp"
+#include "core/visits.hpp"
 #include "policy/minimize.hpp"
 
 namespace ipomdpc::policy {
 
+using core::EvaluateOptions;
+using core::PolicyGraph;
+using core::Visits;
+
 namespace {
 
 // One-step backup of node i's vector through its successors' vectors (max-norm residual).
-double BackupResidual(const ir::Model& m, const core::PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
+double BackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
                       int i) {
   const int S = m.num_states();
   const int a = g.action[i];
   double worst = 0;
   for (int s = 0; s < S; ++s) {
+    double v = m.R(s, a);
+    for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
+      for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
+        v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
+    worst = std::max(worst, std::abs(v - alpha[i][s]));
+  }
+  return worst;
+}
+
+// The same over the pairs the graph visits from b0 only.
+double VisitedBackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
+                             const Visits& visits) {
+  double worst = 0;
+  for (const auto& [i, s] : visits.pairs) {
+    const int a = g.action[i];
     double v = m.R(s, a);
     for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
       for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
@@ -36,30 +57,12 @@ std::string Fmt(double v) {
   return buf;
 }
 
-std::optional<diag::Diagnostic> CheckVector(const ir::Model& m, const Eigen::VectorXd& values, int action) {
-  if (values.size() != m.num_states()) return diag::Error("alpha vector size does not match the model's states");
-  if (action < 0 || action >= m.num_actions()) return diag::Error("alpha vector action out of range");
-  return std::nullopt;
-}
-
-// Whether the solver's successor indices are a graph: closed, one per observation, in range.
-bool HasSuccessorGraph(const ir::Model& m, const core::ValueFunction& vf) {
-  if (!vf.closed) return false;
-  const int K = static_cast<int>(vf.vectors.size());
-  for (const auto& v : vf.vectors) {
-    if (v.successor.size() != static_cast<size_t>(m.num_observations())) return false;
-    for (int j : v.successor)
-      if (j >= K) return false;
-  }
-  return true;
-}
-
-// The solver's own graph (a closed value function): node i is vector i. A successor the solver
-// left open (-1) leads to the start; `missing` counts those for observations that can occur.
-core::PolicyGraph GraphFromSuccessors(const ir::Model& m, const core::ValueFunction& vf, int start, int* missing) {
+// The graph of the solver's own successor choices: node i = vector i. Successors the solver left
+// open (-1) go to the start vector; `missing` counts those an observation can reach.
+PolicyGraph FromSuccessors(const ir::Model& m, const core::ValueFunction& vf, int start_vec, int* missing) {
   const auto& vs = vf.vectors;
   const int K = static_cast<int>(vs.size()), S = m.num_states(), Z = m.num_observations();
-  core::PolicyGraph g;
+  PolicyGraph g;
   g.num_observations = Z;
   g.action.resize(K);
   g.next.resize(static_cast<size_t>(K) * Z);
@@ -75,69 +78,78 @@ core::PolicyGraph GraphFromSuccessors(const ir::Model& m, const core::ValueFunct
           for (ir::SparseMatrix::InnerIterator o(m.O[vs[i].action], s); o; ++o)
             if (o.col() == z && o.value() > 0) possible = true;
         if (possible) ++*missing;
-        j = start;
+        j = start_vec;
       }
       g.next[static_cast<size_t>(i) * Z + z] = j;
     }
   }
-  g.start = start;
-  return g;
+  g.start = start_vec;
+  return RemoveUnreachable(g);
 }
 
 // The belief method: a node per vector reached; successors are the vectors best at the updated
 // beliefs, from the belief at which the node was first reached (breadth-first from b0).
-core::PolicyGraph GraphFromBeliefs(const ir::Model& m, const core::ValueFunction& vf, int start) {
+PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int start_vec) {
   const auto& vs = vf.vectors;
-  const int Z = m.num_observations();
-  core::PolicyGraph g;
+  const int K = static_cast<int>(vs.size()), Z = m.num_observations();
+  PolicyGraph g;
   g.num_observations = Z;
-  std::vector<int> node_of(vs.size(), -1);
-  std::deque<std::pair<int, Eigen::VectorXd>> queue;  // (node, belief)
-  auto add = [&](int vec, const Eigen::VectorXd& b) {
+  std::vector<int> node_of(K, -1);
+  std::deque<std::pair<int, ir::SparseBelief>> queue;  // (node, belief)
+  auto add = [&](int vec, ir::SparseBelief b) {
     node_of[vec] = g.num_nodes();
     g.action.push_back(vs[vec].action);
-    g.next.resize(g.next.size() + Z, -1);
+    g.next.resize(g.next.size() + Z, 0);  // impossible observations: the start node
     g.values.push_back(vs[vec].values);
-    queue.emplace_back(node_of[vec], b);
+    queue.emplace_back(node_of[vec], std::move(b));
   };
-  add(start, m.start);
+  add(start_vec, ir::SparseBelief::FromDense(m.start));
   g.start = 0;
+  ir::BeliefUpdater updater(m);
+  std::vector<ir::Successor> succ;
   while (!queue.empty()) {
     auto [node, b] = std::move(queue.front());
     queue.pop_front();
     const int a = g.action[node];
-    Eigen::VectorXd pred = core::Predict(m, b, a);
-    for (int z = 0; z < Z; ++z) {
-      Eigen::VectorXd nb;
-      double p = core::Update(m, pred, a, z, &nb);
-      int target = 0;
-      if (p > 0) {
-        int j = vf.BestAt(nb);
-        if (node_of[j] < 0) add(j, nb);
-        target = node_of[j];
-      }
-      g.next[static_cast<size_t>(node) * Z + z] = target;
+    updater.Successors(b, a, &succ);
+    for (auto& s : succ) {
+      const int j = vf.BestAt(s.b);
+      if (node_of[j] < 0) add(j, std::move(s.b));
+      g.next[static_cast<size_t>(node) * Z + s.z] = node_of[j];
     }
   }
-  return g;
+  return RemoveUnreachable(g);
 }
 
-// The common end: unreachable nodes removed, the backup residual (closedness), the exact
-// evaluation (whose values replace the vectors) and the report's message. `scale` is the start
-// vector's largest |value| (at least 1).
-core::PolicyGraph Finish(const ir::Model& m, core::PolicyGraph g, double scale, int missing,
-                         const core::EvaluateOptions& eval, ExtractReport& rep) {
-  g = RemoveUnreachable(g);
-  for (int i = 0; i < g.num_nodes(); ++i)
-    rep.backup_residual = std::max(rep.backup_residual, BackupResidual(m, g, g.values, i));
-
+// Closedness, exact evaluation and the report of one extracted graph (its values = the vectors).
+// `visits` (when not empty) are g's visits from b0: closedness is then judged at those pairs.
+void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missing, const EvaluateOptions& eval,
+            ExtractReport& rep) {
+  const int64_t dim = static_cast<int64_t>(g.num_nodes()) * m.num_states();
+  bool residual_from_evaluation = false;
+  rep.backup_residual = 0;
+  if (visits.index.empty()) {
+    for (int i = 0; i < g.num_nodes(); ++i)
+      rep.backup_residual = std::max(rep.backup_residual, BackupResidual(m, g, g.values, i));
+  } else if (dim <= core::kDirectMaxDimUnbudgeted) {
+    rep.backup_residual = VisitedBackupResidual(m, g, g.values, visits);
+  } else {
+    residual_from_evaluation = true;  // the evaluation starts from g.values and measures it
+  }
+  double scale = 1;
+  for (const auto& v : g.values) scale = std::max(scale, v.cwiseAbs().maxCoeff());
   const double tol = 1e-6 * scale;
   // Successors the solver left open (-1) point to the start node; that is harmless exactly when
   // the vectors remain a fixed point of the graph, so only the backup residual decides closedness.
   rep.closed = rep.backup_residual <= tol;
-  core::EvaluateOptions eo = eval;
+  EvaluateOptions eo = eval;
   eo.bound_when_cut = true;
+  if (!visits.index.empty()) eo.visits = &visits;
   auto ev = core::Evaluate(m, g, eo);
+  if (residual_from_evaluation) {
+    rep.backup_residual = ev && ev->guess_residual >= 0 ? ev->guess_residual : 0;
+    rep.closed = rep.backup_residual <= tol;
+  }
   if (ev && ev->error_bound > 0) {  // cut: bounds only; the values stay the solver's
     rep.value_bounds = {ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound};
     ev = diag::Error(std::string("policy evaluation stopped by ") +
@@ -165,7 +177,6 @@ core::PolicyGraph Finish(const ir::Model& m, core::PolicyGraph g, double scale, 
   if (!ev) msg += "exact evaluation failed: " + ev.error().message + "; ";
   if (!msg.empty()) msg.resize(msg.size() - 2);
   rep.message = msg;
-  return g;
 }
 
 // The node best at b0 by its value vector (ties: lowest index), as ValueFunction::BestAt.
@@ -184,48 +195,93 @@ int BestNodeAt(const std::vector<Eigen::VectorXd>& values, const Eigen::VectorXd
 
 }  // namespace
 
-diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf, ExtractReport* report,
-                                          const core::EvaluateOptions& eval) {
+diag::Expected<PolicyGraph> Extract(const ir::Model& m, const PolicyGraph& graph, ExtractReport* report,
+                                    const EvaluateOptions& eval) {
   ExtractReport local;
   ExtractReport& rep = report ? *report : local;
   rep = ExtractReport{};
-  if (vf.vectors.empty()) return diag::Error("cannot extract a policy graph from an empty value function");
-  for (const auto& v : vf.vectors)
-    if (auto e = CheckVector(m, v.values, v.action)) return *e;
-  const int start = vf.BestAt(m.start);
-  rep.solver_value = vf.vectors[start].values.dot(m.start);
-  const double scale = std::max(1.0, vf.vectors[start].values.cwiseAbs().maxCoeff());
-  int missing = 0;  // successors the solver left open for a possible observation
-  core::PolicyGraph g;
-  if (HasSuccessorGraph(m, vf)) {
-    rep.from_successors = true;
-    g = GraphFromSuccessors(m, vf, start, &missing);
-  } else {
-    g = GraphFromBeliefs(m, vf, start);
-  }
-  return Finish(m, std::move(g), scale, missing, eval, rep);
-}
-
-diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::PolicyGraph& graph, ExtractReport* report,
-                                          const core::EvaluateOptions& eval) {
-  ExtractReport local;
-  ExtractReport& rep = report ? *report : local;
-  rep = ExtractReport{};
-  if (graph.num_nodes() == 0 || graph.values.size() != static_cast<size_t>(graph.num_nodes()))
+  const int N = graph.num_nodes();
+  if (N == 0 || graph.values.size() != static_cast<size_t>(N))
     return diag::Error("a solver's policy graph needs a value vector per node");
   if (graph.num_observations != m.num_observations() ||
-      graph.next.size() != static_cast<size_t>(graph.num_nodes()) * graph.num_observations)
+      graph.next.size() != static_cast<size_t>(N) * graph.num_observations)
     return diag::Error("the solver's policy graph does not fit the model's observations");
   for (int x : graph.next)
-    if (x < 0 || x >= graph.num_nodes()) return diag::Error("the solver's policy graph has a successor out of range");
-  for (int n = 0; n < graph.num_nodes(); ++n)
-    if (auto e = CheckVector(m, graph.values[n], graph.action[n])) return *e;
-  core::PolicyGraph g = graph;
+    if (x < 0 || x >= N) return diag::Error("the solver's policy graph has a successor out of range");
+  for (int n = 0; n < N; ++n) {
+    if (graph.values[n].size() != m.num_states())
+      return diag::Error("alpha vector size does not match the model's states");
+    if (graph.action[n] < 0 || graph.action[n] >= m.num_actions()) return diag::Error("alpha vector action out of range");
+  }
+  // As FromSuccessors for the closed value function of these vectors and successors.
+  PolicyGraph g = graph;
   g.start = BestNodeAt(g.values, m.start);
-  rep.from_successors = true;
   rep.solver_value = g.values[g.start].dot(m.start);
-  const double scale = std::max(1.0, g.values[g.start].cwiseAbs().maxCoeff());
-  return Finish(m, std::move(g), scale, /*missing=*/0, eval, rep);
+  rep.from_successors = true;
+  g = RemoveUnreachable(g);
+  Finish(m, g, Visits{}, 0, eval, rep);
+  return g;
+}
+
+diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf, ExtractReport* report,
+                                    const EvaluateOptions& eval) {
+  ExtractReport local;
+  ExtractReport& rep = report ? *report : local;
+  rep = ExtractReport{};
+  const auto& vs = vf.vectors;
+  const int K = static_cast<int>(vs.size());
+  const int S = m.num_states(), Z = m.num_observations(), A = m.num_actions();
+  if (K == 0) return diag::Error("cannot extract a policy graph from an empty value function");
+  for (const auto& v : vs) {
+    if (v.values.size() != S) return diag::Error("alpha vector size does not match the model's states");
+    if (v.action < 0 || v.action >= A) return diag::Error("alpha vector action out of range");
+  }
+  const int start_vec = vf.BestAt(m.start);
+  rep.solver_value = vs[start_vec].values.dot(m.start);
+
+  bool use_successors = vf.closed;
+  if (use_successors)
+    for (const auto& v : vs) {
+      if (v.successor.size() != static_cast<size_t>(Z)) use_successors = false;
+      for (int j : v.successor)
+        if (j >= K) use_successors = false;
+    }
+
+  if (use_successors && !vf.rooted) {  // the exact solvers' graphs
+    int missing = 0;
+    PolicyGraph g = FromSuccessors(m, vf, start_vec, &missing);
+    rep.from_successors = true;
+    Finish(m, g, Visits{}, missing, eval, rep);
+    return g;
+  }
+  // The vectors best at the beliefs the graph reaches: often worth more than the vectors say
+  // (each node looks one step ahead at the final set), but not always.
+  PolicyGraph g = ByBeliefs(m, vf, start_vec);
+  Finish(m, g, Visits{}, 0, eval, rep);
+  if (!use_successors || (rep.evaluated && !rep.lost_value) || core::StopControl::Interrupted()) return g;
+  // A point-based solver's plans (rooted): each vector is the backup of the vectors its plan
+  // names, so followed from b0 they are worth exactly the value function there. Edges never
+  // taken from b0 go to the start node and the nodes only they reached are dropped.
+  ExtractReport by_beliefs = rep;
+  ExtractReport plans = rep;
+  plans.from_successors = true;
+  int missing = 0;
+  PolicyGraph p = FromSuccessors(m, vf, start_vec, &missing);
+  Visits visits;
+  const int before = p.num_nodes();
+  p = core::PruneUnvisited(m, p, core::VisitedPairs(m, p, kMaxVisitedPairs), &visits);
+  plans.unvisited_nodes = before - p.num_nodes();
+  Finish(m, p, visits, missing, eval, plans);
+  // The plans' graph is larger (every vector it names): kept when it is worth clearly more, by
+  // over a thousandth of the value (4x3.95 with sarsop: 1.88988 with 3,086 nodes against
+  // 1.88960 with 53; search_and_safety after 10 s: 34.89 against 31.9).
+  const double margin = 1e-3 * std::max(1.0, std::abs(plans.certified_value));
+  if (plans.evaluated && (!by_beliefs.evaluated || plans.certified_value > by_beliefs.certified_value + margin)) {
+    rep = plans;
+    rep.belief_graph_value = by_beliefs.evaluated ? std::optional<double>(by_beliefs.certified_value) : std::nullopt;
+    return p;
+  }
+  return g;
 }
 
 }  // namespace ipomdpc::policy

@@ -19,8 +19,8 @@
 #include "ir/model.hpp"
 #include "solve/exact/dominance_lp.hpp"
 #include "solve/exact/prune.hpp"
-#include "solve/exact/worker_pool.hpp"
 #include "solve/solver.hpp"
+#include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::exact {
 

@@ -7,11 +7,12 @@
 #include <limits>
 
 #include "solve/point/belief_tree.hpp"
+#include "solve/point/point_common.hpp"
 
 namespace ipomdpc::solve::point {
 
 BeliefSetState::BeliefSetState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
-    : pm_(m), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
+    : pm_(m, PointThreads(opts)), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
       observer_(opts.point.observer) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   Add(SparseBelief::FromDense(m.start));
@@ -65,7 +66,7 @@ void BeliefSetState::ReportProgress(const std::string& solver, bool force) {
 
 SolveResult BeliefSetState::Finish(const std::string& solver, int iterations, bool converged) {
   SolveResult res;
-  res.value_function.vectors = lower_.Export(pm_.num_states());
+  res.value_function = lower_.Export(pm_.num_states(), pm_.num_observations());
   res.stats.solver = solver;
   res.stats.iterations = iterations;
   res.stats.converged = converged;

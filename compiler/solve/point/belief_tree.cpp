@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "solve/point/bounds.hpp"
+#include "solve/point/point_common.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -21,7 +22,7 @@ Eigen::VectorXd CornerMax(const std::vector<Eigen::VectorXd>& v) {
 
 SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : m_(m),
-      pm_(m),
+      pm_(m, PointThreads(opts)),
       stop_(stop),
       precision_(opts.point.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),
@@ -128,8 +129,7 @@ void SearchState::ReportProgress(const std::string& solver, bool force) {
 
 SolveResult SearchState::Finish(const std::string& solver, int iterations, bool converged) {
   SolveResult res;
-  res.value_function.vectors = lower_.Export(pm_.num_states());
-  res.value_function.closed = false;
+  res.value_function = lower_.Export(pm_.num_states(), pm_.num_observations());
   res.stats.solver = solver;
   res.stats.iterations = iterations;
   res.stats.converged = converged;

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "solve/worker_pool.hpp"
+
 namespace ipomdpc::solve::point {
 
 double TrialEpsilon(double gap, double precision, int trial) {
@@ -24,6 +26,10 @@ double TrialEpsilon(double gap, double precision, int trial) {
     return r;
   }();
   return std::max(precision, ratios[static_cast<size_t>(trial) % ratios.size()] * gap);
+}
+
+int PointThreads(const SolverOptions& opts) {
+  return ResolveThreads(opts.threads);
 }
 
 std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m) {

@@ -43,7 +43,7 @@ typedef enum {
 
 /* Action of each node. */
 static const uint8_t RockSample_4_4_action_table[11] = {
-    0x10, 0x86, 0x22, 0x72, 0x08, 0x51, 0x18, 0x14, 0x00, 0x00, 0x00
+    0x10, 0x86, 0x22, 0x72, 0x08, 0x51, 0x18, 0x84, 0x00, 0x00, 0x00
 };
 /* Successor of node n on observation z: entry n * 2 + z (one row per node). */
 static const uint8_t RockSample_4_4_next_table[32] = {
@@ -61,8 +61,8 @@ static const uint8_t RockSample_4_4_next_table[32] = {
     12, 13,  /* node 11: ac1 */
     13, 0,  /* node 12: as */
     14, 0,  /* node 13: ame */
-    12, 15,  /* node 14: ac0 */
-    15, 0  /* node 15: ame */
+    15, 1,  /* node 14: ac0 */
+    1, 0  /* node 15: as */
 };
 typedef char RockSample_4_4_next_table_size[sizeof(RockSample_4_4_next_table) == 32 ? 1 : -1];
 typedef char RockSample_4_4_action_table_size[sizeof(RockSample_4_4_action_table) == 11 ? 1 : -1];

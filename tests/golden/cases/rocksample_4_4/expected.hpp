@@ -45,7 +45,7 @@ inline constexpr Action kSafeAction = Action::amn;
 
 // Action of each node.
 inline constexpr std::uint8_t kActionTable[11] = {
-    0x10, 0x86, 0x22, 0x72, 0x08, 0x51, 0x18, 0x14, 0x00, 0x00, 0x00
+    0x10, 0x86, 0x22, 0x72, 0x08, 0x51, 0x18, 0x84, 0x00, 0x00, 0x00
 };
 // Successor of node n on observation z: entry n * 2 + z (one row per node).
 inline constexpr std::uint8_t kNextTable[32] = {
@@ -63,8 +63,8 @@ inline constexpr std::uint8_t kNextTable[32] = {
     12, 13,  // node 11: ac1
     13, 0,  // node 12: as
     14, 0,  // node 13: ame
-    12, 15,  // node 14: ac0
-    15, 0  // node 15: ame
+    15, 1,  // node 14: ac0
+    1, 0  // node 15: as
 };
 static_assert(sizeof(kNextTable) == 32, "successor table size");
 static_assert(sizeof(kActionTable) == 11, "action table size");

@@ -1,6 +1,12 @@
-#include "solve/exact/worker_pool.hpp"
+#include "core/worker_pool.hpp"
 
-namespace ipomdpc::solve::exact {
+#include <algorithm>
+
+namespace ipomdpc::core {
+
+int ResolveThreads(int requested) {
+  return requested > 0 ? requested : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 WorkerPool::WorkerPool(int threads) {
   for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { Work(w); });
@@ -61,4 +67,4 @@ void WorkerPool::Work(int worker) {
   }
 }
 
-}  // namespace ipomdpc::solve::exact
+}  // namespace ipomdpc::core

@@ -9,7 +9,10 @@
 #include <thread>
 #include <vector>
 
-namespace ipomdpc::solve::exact {
+namespace ipomdpc::core {
+
+/// --threads: a positive count as given, 0 for every core.
+int ResolveThreads(int requested);
 
 class WorkerPool {
  public:
@@ -41,4 +44,4 @@ class WorkerPool {
   bool quit_ = false;
 };
 
-}  // namespace ipomdpc::solve::exact
+}  // namespace ipomdpc::core
