@@ -20,19 +20,21 @@ using core::Visits;
 
 namespace {
 
+// |backup of node i's vector at state s through its successors' vectors - the vector there|.
+double BackupError(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha, int i, int s) {
+  const int a = g.action[i];
+  double v = m.R(s, a);
+  for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
+    for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
+      v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
+  return std::abs(v - alpha[i][s]);
+}
+
 // One-step backup of node i's vector through its successors' vectors (max-norm residual).
 double BackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
                       int i) {
-  const int S = m.num_states();
-  const int a = g.action[i];
   double worst = 0;
-  for (int s = 0; s < S; ++s) {
-    double v = m.R(s, a);
-    for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
-      for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
-        v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
-    worst = std::max(worst, std::abs(v - alpha[i][s]));
-  }
+  for (int s = 0; s < m.num_states(); ++s) worst = std::max(worst, BackupError(m, g, alpha, i, s));
   return worst;
 }
 
@@ -40,14 +42,7 @@ double BackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vecto
 double VisitedBackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
                              const Visits& visits) {
   double worst = 0;
-  for (const auto& [i, s] : visits.pairs) {
-    const int a = g.action[i];
-    double v = m.R(s, a);
-    for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
-      for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
-        v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
-    worst = std::max(worst, std::abs(v - alpha[i][s]));
-  }
+  for (const auto& [i, s] : visits.pairs) worst = std::max(worst, BackupError(m, g, alpha, i, s));
   return worst;
 }
 
