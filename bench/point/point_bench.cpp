@@ -5,7 +5,8 @@
 // which the gap first fell below 1% of |upper| (null if never), the final bounds, the number of
 // vectors and the peak resident memory of the process (VmHWM), plus the model load time.
 // CPU time, not wall time, because the benchmark machine is shared: on a loaded 2-core machine
-// the wall clock says little about the solver (set POINT_BENCH_WALL=1 for wall-clock marks).
+// the wall clock says little about the solver (set POINT_BENCH_WALL=1 for wall-clock marks; with
+// more than one thread, POINT_BENCH_THREADS, the CPU time counts every thread).
 
 #include <time.h>
 
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
   opts.time_limit = wall ? budget : 20 * budget + 10;
   opts.precision = argc > 4 ? std::stod(argv[4]) : 1e-3;
   opts.progress = std::getenv("POINT_BENCH_PROGRESS") != nullptr;
+  if (const char* t = std::getenv("POINT_BENCH_THREADS")) opts.threads = std::atoi(t);  // default: every core
   solve::StopControl load_clock;
   diag::Sink sink;
   auto model = parse::ParseCassandraFile(path, {}, sink);

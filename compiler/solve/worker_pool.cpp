@@ -1,15 +1,29 @@
 #include "solve/worker_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define IPOMDPC_PAUSE() _mm_pause()
+#else
+#define IPOMDPC_PAUSE() std::this_thread::yield()
+#endif
 
 namespace ipomdpc::solve {
+
+namespace {
+// How long a worker spins for the next job before it sleeps.
+constexpr auto kSpin = std::chrono::microseconds(50);
+}  // namespace
 
 int ResolveThreads(int requested) {
   return requested > 0 ? requested : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 WorkerPool::WorkerPool(int threads) {
-  for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { Work(w); });
+  for (int w = 1; w < threads; ++w) helpers_.push_back(std::make_unique<Helper>());
+  for (int w = 1; w < threads; ++w) helpers_[w - 1]->thread = std::thread([this, w] { Work(w); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -18,53 +32,65 @@ WorkerPool::~WorkerPool() {
     quit_ = true;
   }
   wake_.notify_all();
-  for (auto& t : threads_) t.join();
+  for (auto& h : helpers_) h->thread.join();
 }
 
 void WorkerPool::Run(int n, const std::function<void(int, int)>& fn) {
   if (n <= 0) return;
-  if (threads_.empty() || n == 1) {
+  const int workers = size();
+  if (workers == 1 || n == 1) {
     for (int i = 0; i < n; ++i) fn(i, 0);
     return;
   }
-  {
+  // Every helper has finished the previous job (Run waited for them): the job fields are ours.
+  fn_ = &fn;
+  tasks_ = n;
+  const uint64_t job = job_.load(std::memory_order_relaxed) + 1;
+  // Sequentially consistent with the helpers' "sleeping" store and job re-check: either this
+  // sees a helper asleep and wakes it, or the helper's re-check sees the job.
+  job_.store(job);
+  bool any_sleeping = false;
+  for (auto& h : helpers_) any_sleeping |= h->sleeping.load();
+  if (any_sleeping) {
     std::lock_guard<std::mutex> lock(mu_);
-    fn_ = &fn;
-    tasks_ = n;
-    next_ = 0;
-    finished_ = 0;
-    ++generation_;
+    wake_.notify_all();
   }
-  wake_.notify_all();
-  Drain(0);
-  std::unique_lock<std::mutex> lock(mu_);
-  done_.wait(lock, [&] { return finished_ == tasks_; });
-  fn_ = nullptr;
-}
-
-void WorkerPool::Drain(int worker) {
-  std::unique_lock<std::mutex> lock(mu_);
-  while (fn_ && next_ < tasks_) {
-    const int task = next_++;
-    const auto* fn = fn_;
-    lock.unlock();
-    (*fn)(task, worker);
-    lock.lock();
-    if (++finished_ == tasks_) done_.notify_all();
-  }
+  for (int t = 0; t < n; t += workers) fn(t, 0);
+  for (auto& h : helpers_)
+    while (h->done.load(std::memory_order_acquire) != job) IPOMDPC_PAUSE();
 }
 
 void WorkerPool::Work(int worker) {
-  long long seen = 0;
+  Helper& me = *helpers_[worker - 1];
+  uint64_t seen = 0;
+  const int workers = size();
   while (true) {
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      wake_.wait(lock, [&] { return quit_ || generation_ != seen; });
-      if (quit_) return;
-      seen = generation_;
+    uint64_t job = job_.load(std::memory_order_acquire);
+    if (job == seen) {
+      const auto until = std::chrono::steady_clock::now() + kSpin;
+      int spins = 0;
+      while ((job = job_.load(std::memory_order_acquire)) == seen && !quit_.load(std::memory_order_relaxed)) {
+        IPOMDPC_PAUSE();
+        if (++spins % 64 == 0 && std::chrono::steady_clock::now() >= until) break;
+      }
+      if (job == seen) {
+        std::unique_lock<std::mutex> lock(mu_);
+        me.sleeping.store(true);
+        // Re-checked under the lock after announcing the sleep: a job published before the
+        // announcement is seen here, one published after it is notified.
+        wake_.wait(lock, [&] {
+          return quit_.load(std::memory_order_relaxed) || job_.load() != seen;
+        });
+        me.sleeping.store(false, std::memory_order_relaxed);
+        if (quit_.load(std::memory_order_relaxed)) return;
+        job = job_.load(std::memory_order_acquire);
+      }
     }
-    Drain(worker);
+    if (quit_.load(std::memory_order_relaxed)) return;
+    for (int t = worker; t < tasks_; t += workers) (*fn_)(t, worker);
+    seen = job;
+    me.done.store(job, std::memory_order_release);
   }
 }
 
-}  // namespace ipomdpc::solve::exact
+}  // namespace ipomdpc::solve

@@ -1,10 +1,16 @@
 #pragma once
-// A fixed set of worker threads that stays alive across value-iteration epochs, so that the many
-// small parallel steps of a backup (two halves of each large prune) cost a wake-up, not a thread
-// start. Run() hands out task indices; the caller's thread works too (as worker 0).
+// A fixed set of worker threads that stays alive across a solver's run, so that the many small
+// parallel steps (two halves of each large prune, the children of a belief-tree node, the rows of
+// a bound sweep) cost a hand-over, not a thread start. Run() splits its tasks statically: worker
+// w does tasks w, w + size(), w + 2 size(), ... (the caller's thread is worker 0). A worker spins
+// briefly for the next job before it sleeps, so back-to-back jobs are handed over in well under a
+// microsecond and an idle pool costs no CPU.
 
+#include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -22,7 +28,7 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  int size() const { return static_cast<int>(threads_.size()) + 1; }
+  int size() const { return static_cast<int>(helpers_.size()) + 1; }
 
   /// Runs fn(task, worker) for every task in [0, n) and returns when all are done. Tasks must
   /// write only their own results, so the outcome never depends on the number of workers.
@@ -30,18 +36,20 @@ class WorkerPool {
   void Run(int n, const std::function<void(int task, int worker)>& fn);
 
  private:
+  struct Helper {
+    std::thread thread;
+    std::atomic<uint64_t> done{0};     ///< the last job this helper finished
+    std::atomic<bool> sleeping{false};
+  };
   void Work(int worker);
-  void Drain(int worker);
 
-  std::vector<std::thread> threads_;
-  std::mutex mu_;
-  std::condition_variable wake_, done_;
+  std::vector<std::unique_ptr<Helper>> helpers_;
+  std::atomic<uint64_t> job_{0};  ///< sequence number of the job published last
   const std::function<void(int, int)>* fn_ = nullptr;
   int tasks_ = 0;
-  int next_ = 0;      // next task to hand out
-  int finished_ = 0;  // tasks done in this run
-  long long generation_ = 0;
-  bool quit_ = false;
+  std::atomic<bool> quit_{false};
+  std::mutex mu_;
+  std::condition_variable wake_;
 };
 
-}  // namespace ipomdpc::solve::exact
+}  // namespace ipomdpc::solve

@@ -55,10 +55,11 @@ void AlphaSet::RebuildRows() {
   }
 }
 
-void AlphaSet::TailValues(const SparseBelief& b, size_t from) const {
+void AlphaSet::TailValues(const SparseBelief& b, size_t from, int worker) const {
   const size_t n = alphas_.size() - from;
-  out_.assign(n, 0.0);
-  double* out = out_.data();
+  std::vector<double>& buf = out_[worker];
+  buf.assign(n, 0.0);
+  double* out = buf.data();
   for (size_t k = 0; k < b.idx.size(); ++k) {
     const double w = b.val[k];
     const double* row = rows_.data() + static_cast<size_t>(b.idx[k]) * capacity_ + from;
@@ -71,7 +72,7 @@ double AlphaSet::Value(const SparseBelief& b, int* pos) const {
   int bp = -1;
   TailValues(b, 0);
   for (size_t i = 0; i < alphas_.size(); ++i) {
-    double v = out_[i];
+    double v = out_[0][i];
     if (v > best) {
       best = v;
       bp = static_cast<int>(i);
@@ -88,7 +89,7 @@ int AlphaSet::PositionOf(int64_t id) const {
   return static_cast<int>(it - alphas_.begin());
 }
 
-double AlphaSet::Value(const SparseBelief& b, BestCache* cache) const {
+double AlphaSet::Value(const SparseBelief& b, BestCache* cache, int worker) const {
   size_t start = 0;
   double best = -std::numeric_limits<double>::infinity();
   int64_t best_id = -1;
@@ -100,9 +101,10 @@ double AlphaSet::Value(const SparseBelief& b, BestCache* cache) const {
     start = static_cast<size_t>(it - alphas_.begin());
   }
   if (start < alphas_.size()) {
-    TailValues(b, start);
+    TailValues(b, start, worker);
+    const std::vector<double>& buf = out_[worker];
     for (size_t i = start; i < alphas_.size(); ++i) {
-      double v = out_[i - start];
+      double v = buf[i - start];
       if (v > best) {
         best = v;
         best_id = alphas_[i].id;

@@ -5,6 +5,7 @@
 // vectors it has already compared at a belief and scan only the newer ones).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -65,7 +66,10 @@ class AlphaSet {
   /// max_alpha alpha . b, and the position of that vector (ties: lowest position).
   double Value(const SparseBelief& b, int* pos = nullptr) const;
   /// Like Value, reusing and updating `cache` (scans only vectors newer than the cache).
-  double Value(const SparseBelief& b, BestCache* cache) const;
+  /// `worker` < workers(): concurrent calls with different workers (and caches) are safe.
+  double Value(const SparseBelief& b, BestCache* cache, int worker = 0) const;
+  /// Scratch for this many concurrent readers.
+  void SetWorkers(int n) { out_.resize(std::max<size_t>(1, static_cast<size_t>(n))); }
 
   /// Point backup at b. `succ[a]` lists the successors of b under a (with their best-vector
   /// caches when the caller keeps them).
@@ -86,8 +90,8 @@ class AlphaSet {
   int PositionOf(int64_t id) const;
 
  private:
-  /// Values of vectors [from, size()) at b, into out_ (transposed kernel).
-  void TailValues(const SparseBelief& b, size_t from) const;
+  /// Values of vectors [from, size()) at b, into out_[worker] (transposed kernel).
+  void TailValues(const SparseBelief& b, size_t from, int worker = 0) const;
   void RebuildRows();
 
   /// Moves a removed vector to the archive (plans may still name it).
@@ -105,7 +109,7 @@ class AlphaSet {
   std::vector<double> rows_;
   size_t capacity_ = 0;
   int num_states_ = 0;
-  mutable std::vector<double> out_;
+  mutable std::vector<std::vector<double>> out_ = std::vector<std::vector<double>>(1);  ///< per worker
 };
 
 }  // namespace ipomdpc::solve::point

@@ -71,6 +71,8 @@ class PointModel {
   /// all) makes that worth it. Tasks must write only their own results.
   void RunTasks(int n, int64_t work, const std::function<void(int, int)>& fn) const;
   int workers() const { return pool_ ? pool_->size() : 1; }
+  /// The workers (null with one thread).
+  WorkerPool* pool() const { return pool_.get(); }
 
   const ir::SparseMatrix& T(int a) const { return m_.T[a]; }
   const ir::SparseMatrix& O(int a) const { return m_.O[a]; }

@@ -29,7 +29,24 @@ SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const St
       progress_(opts.progress),
       observer_(opts.observer) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
+  lower_.SetWorkers(pm_.workers());
+  upper_.SetWorkers(pm_.workers());
   NodeFor(SparseBelief::FromDense(m.start), 0);
+}
+
+void SearchState::Refresh(int n) {
+  if (!pm_.pool() || !nodes_[n].expanded) return;
+  children_.clear();
+  for (const auto& edges : nodes_[n].edges)
+    for (const Edge& e : edges) children_.push_back(e.child);
+  std::sort(children_.begin(), children_.end());
+  children_.erase(std::unique(children_.begin(), children_.end()), children_.end());
+  if (children_.size() < 2) return;
+  pm_.pool()->Run(static_cast<int>(children_.size()), [&](int task, int worker) {
+    TreeNode& c = nodes_[children_[task]];
+    lower_.Value(c.b, &c.lcache, worker);
+    upper_.Value(c.b, &c.ucache, worker);
+  });
 }
 
 int SearchState::NodeFor(SparseBelief b, int depth) {
@@ -89,6 +106,7 @@ double SearchState::LowerQ(int n, int a) {
 
 void SearchState::Backup(int n, int descended) {
   Expand(n);
+  Refresh(n);
   const int A = pm_.num_actions();
   ++backups;
   // Lower bound: a point backup with the children's cached best vectors.

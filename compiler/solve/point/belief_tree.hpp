@@ -49,6 +49,11 @@ class SearchState {
   SawtoothUpperBound& upper() { return upper_; }
 
   void Expand(int n);
+  /// Brings the bounds cached at n's children up to date (the new vectors and points since their
+  /// last look), the children split over the workers: what a trial step and a backup at n read
+  /// next. Each child is refreshed by one worker with its own scratch, so the values do not
+  /// depend on the thread count.
+  void Refresh(int n);
   double Lower(int n) { return lower_.Value(nodes_[n].b, &nodes_[n].lcache); }
   double Upper(int n);
   /// Backs up both bounds at n (expanding it); refreshes q_lower / q_upper. With `descended`
@@ -82,6 +87,7 @@ class SearchState {
   std::deque<TreeNode> nodes_;
   std::unordered_map<uint64_t, std::vector<int>> index_;  // lookup only, never iterated
   std::vector<Successor> succ_scratch_;
+  std::vector<int> children_;
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;

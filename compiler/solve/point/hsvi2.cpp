@@ -17,6 +17,7 @@ class Hsvi2Search {
     if (st_.stop().ShouldStop() || t > kMaxDepth) return;
     if (st_.Upper(n) - st_.Lower(n) <= eps_t) return;
     st_.Expand(n);
+    st_.Refresh(n);
     const int A = st_.pm().num_actions();
     int best_a = 0;
     double best_q = -std::numeric_limits<double>::infinity();

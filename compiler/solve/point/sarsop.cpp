@@ -67,6 +67,7 @@ class SarsopSearch {
     }
     if (up - lo <= 1e-12 * (1 + std::abs(up))) return;
     st_.Expand(n);
+    st_.Refresh(n);
     const int A = st_.pm().num_actions();
     int best_a = 0;
     double best_qu = -std::numeric_limits<double>::infinity();

@@ -14,7 +14,11 @@ SawtoothUpperBound::SawtoothUpperBound(Eigen::VectorXd corners, std::vector<Eige
     for (const auto& v : vectors_) vc = vc.cwiseMax(v);
     corners_ = corners_.cwiseMin(vc);
   }
-  dense_.assign(corners_.size(), 0.0);
+  dense_.assign(1, std::vector<double>(corners_.size(), 0.0));
+}
+
+void SawtoothUpperBound::SetWorkers(int n) {
+  dense_.resize(std::max(1, n), std::vector<double>(corners_.size(), 0.0));
 }
 
 uint64_t SawtoothUpperBound::SupportBits(const SparseBelief& b) {
@@ -23,19 +27,19 @@ uint64_t SawtoothUpperBound::SupportBits(const SparseBelief& b) {
   return bits;
 }
 
-double SawtoothUpperBound::MinTerm(size_t from, int skip, double best) const {
+double SawtoothUpperBound::MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits) const {
   for (size_t i = from; i < points_.size(); ++i) {
     if (static_cast<int>(i) == skip) continue;
     const Point& p = points_[i];
     // A state of supp(b_i) outside supp(b) makes the ratio 0: the point gives nothing. The
     // 64-bit support signatures find most such points without touching their entries.
-    if (p.support_bits & ~query_bits_) continue;
+    if (p.support_bits & ~bits) continue;
     double ratio = std::numeric_limits<double>::infinity();
     const size_t n = p.b.idx.size();
     const int32_t* idx = p.b.idx.data();
     const double* val = p.b.val.data();
     for (size_t k = 0; k < n; ++k) {
-      double r = dense_[idx[k]] / val[k];
+      double r = dense[idx[k]] / val[k];
       if (r < ratio) {
         ratio = r;
         if (p.excess * ratio >= best) break;  // cannot beat the best any more
@@ -48,14 +52,14 @@ double SawtoothUpperBound::MinTerm(size_t from, int skip, double best) const {
 }
 
 double SawtoothUpperBound::SawtoothOnly(const SparseBelief& b, int skip) const {
-  for (size_t k = 0; k < b.idx.size(); ++k) dense_[b.idx[k]] = b.val[k];
-  query_bits_ = SupportBits(b);
-  double best = MinTerm(0, skip, 0.0);
-  for (size_t k = 0; k < b.idx.size(); ++k) dense_[b.idx[k]] = 0;
+  std::vector<double>& dense = dense_[0];
+  for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = b.val[k];
+  double best = MinTerm(0, skip, 0.0, dense.data(), SupportBits(b));
+  for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = 0;
   return b.Dot(corners_) + best;
 }
 
-double SawtoothUpperBound::Value(const SparseBelief& b, Cache* cache) const {
+double SawtoothUpperBound::Value(const SparseBelief& b, Cache* cache, int worker) const {
   if (!cache->has_vectors_value) {
     double m = std::numeric_limits<double>::infinity();
     if (!vectors_.empty()) {
@@ -74,10 +78,10 @@ double SawtoothUpperBound::Value(const SparseBelief& b, Cache* cache) const {
     from = static_cast<size_t>(it - points_.begin());
   }
   if (from < points_.size()) {
-    for (size_t k = 0; k < b.idx.size(); ++k) dense_[b.idx[k]] = b.val[k];
-    query_bits_ = SupportBits(b);
-    best = MinTerm(from, -1, best);
-    for (size_t k = 0; k < b.idx.size(); ++k) dense_[b.idx[k]] = 0;
+    std::vector<double>& dense = dense_[worker];
+    for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = b.val[k];
+    best = MinTerm(from, -1, best, dense.data(), SupportBits(b));
+    for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = 0;
   }
   cache->best_term = best;
   cache->corner_version = corner_version_;

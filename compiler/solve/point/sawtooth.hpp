@@ -29,7 +29,10 @@ class SawtoothUpperBound {
     double vectors_value = 0;       ///< max_a fib_a . b (computed once)
     bool has_vectors_value = false;
   };
-  double Value(const SparseBelief& b, Cache* cache) const;
+  /// `worker` < workers(): concurrent calls with different workers (and caches) are safe.
+  double Value(const SparseBelief& b, Cache* cache, int worker = 0) const;
+  /// Scratch for this many concurrent readers.
+  void SetWorkers(int n);
   /// Records U(b) <= v (a new point, or a corner value when b is a vertex). Returns true when
   /// the bound at b went down.
   bool Update(const SparseBelief& b, double v, Cache* cache = nullptr);
@@ -53,16 +56,16 @@ class SawtoothUpperBound {
     uint64_t support_bits;  ///< bit s % 64 set for every s in supp(b)
   };
   static uint64_t SupportBits(const SparseBelief& b);
-  /// min(0, min over points from position `from` of excess * ratio at b), b already in dense_.
-  double MinTerm(size_t from, int skip, double best) const;
+  /// min(0, min over points from position `from` of excess * ratio at b), b already scattered
+  /// into `dense` (support signature `bits`).
+  double MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits) const;
   double SawtoothOnly(const SparseBelief& b, int skip) const;
   void RecomputeExcess();
 
   Eigen::VectorXd corners_;
   std::vector<Eigen::VectorXd> vectors_;
   std::vector<Point> points_;
-  mutable std::vector<double> dense_;
-  mutable uint64_t query_bits_ = 0;
+  mutable std::vector<std::vector<double>> dense_;  ///< per worker, |S|, zero between calls
   size_t pruned_size_ = 0;
   uint64_t version_ = 0;
   uint64_t corner_version_ = 0;
