@@ -64,6 +64,10 @@ int Run(SolveCommand& c) {
   if (c.max_nodes >= 0) opts.max_nodes = c.max_nodes;
   opts.progress = !c.quiet && (c.progress || solve::Progress::StderrIsTerminal());
 
+  const bool writes_vectors = !c.output_prefix.empty();
+  opts.finish_seconds = [&m, writes_vectors](int64_t vectors) {
+    return FinishSecondsEstimate(m, vectors, writes_vectors);
+  };
   auto solver = solve::MakeSolver(opts);
   if (!solver) return ReportError(solver.error());
   // As in `compile`: --time-limit bounds solve and policy stage together (driver/compile.hpp).

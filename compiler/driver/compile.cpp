@@ -42,6 +42,20 @@ double PostSolveReserve(double time_limit) {
   return std::min(1.0, std::max(0.1 * time_limit, std::min(0.3, 0.25 * time_limit)));
 }
 
+double FinishSecondsEstimate(const ir::Model& m, int64_t vectors, bool writes_vectors) {
+  // Per-element costs measured on search_and_safety, RockSample[7,8] and hallway (see
+  // docs/point-solvers.md, "Time limits"): the export of each vector (values, witness,
+  // successors), the plans' graph (the pairs it visits, about a tenth of vectors x states, each
+  // a T row times O rows, three passes), and written vectors (text).
+  const double S = m.num_states(), Z = m.num_observations(), A = std::max(1, m.num_actions());
+  const double row = (static_cast<double>(m.TransitionNonzeros()) / (A * S)) *
+                     (static_cast<double>(m.ObservationNonzeros()) / (A * S));
+  const double k = static_cast<double>(vectors);
+  double t = 0.05 + 2e-9 * k * (S + Z) + 0.1 * k * S * row * 3 * 1.5e-9;
+  if (writes_vectors) t += 3e-7 * k * S;
+  return t;
+}
+
 diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& opts) {
   CompileResult out;
   out.solver = opts.solver.empty() ? solve::DefaultSolverFor(m) : opts.solver;
@@ -63,6 +77,7 @@ diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& 
   // solve
   solve::SolverOptions so = opts.solver_options;
   so.solver = out.solver;
+  so.finish_seconds = [&m](int64_t vectors) { return FinishSecondsEstimate(m, vectors, false); };
   auto solver = solve::MakeSolver(so);
   if (!solver) return solver.take_error();
   // --time-limit bounds the whole compile: `budget` runs out at the limit; the solver stops

@@ -47,4 +47,8 @@ diag::Expected<CompileResult> Compile(const ir::Model& m, const CompileOptions& 
 /// stages stop at the limit itself.
 double PostSolveReserve(double time_limit);
 
+/// What the stages after a point-based solver will take for this many vectors on m (seconds):
+/// SolverOptions::finish_seconds. `writes_vectors`: the vectors are also written out (solve -o).
+double FinishSecondsEstimate(const ir::Model& m, int64_t vectors, bool writes_vectors);
+
 }  // namespace ipomdpc::driver

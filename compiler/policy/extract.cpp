@@ -211,6 +211,19 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFuncti
   PolicyGraph g = ByBeliefs(m, vf, start_vec);
   Finish(m, g, Visits{}, 0, eval, rep);
   if (!use_successors || (rep.evaluated && !rep.lost_value) || solve::StopControl::Interrupted()) return g;
+  if (eval.stop && eval.stop->HasDeadline()) {
+    // Under a time limit: only when the plans' graph can be built and certified in time (about
+    // a tenth of vectors x states pairs visited, each a T row times O rows, three passes).
+    const double A = std::max(1, m.num_actions());
+    const double row = (static_cast<double>(m.TransitionNonzeros()) / (A * S)) *
+                       (static_cast<double>(m.ObservationNonzeros()) / (A * S));
+    const double cost = 0.1 * static_cast<double>(K) * S * row * 3 * 1.5e-9 + 2e-9 * K * (S + Z);
+    if (eval.stop->Remaining() < cost) {
+      rep.message += std::string(rep.message.empty() ? "" : "; ") +
+                     "the solver's plans (worth the lower bound) were not tried: too little time left";
+      return g;
+    }
+  }
   // A point-based solver's plans (rooted): each vector is the backup of the vectors its plan
   // names, so followed from b0 they are worth exactly the value function there. Edges never
   // taken from b0 go to the start node and the nodes only they reached are dropped.

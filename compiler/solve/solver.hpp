@@ -32,6 +32,11 @@ struct SolverOptions {
   /// Point-based solvers: called after every trial / sweep with (seconds, lower, upper) at the
   /// start belief (for benchmarks: time to a gap, bounds over time). Optional.
   std::function<void(double, double, double)> observer;
+  /// Seconds the stages after the solver (extraction, evaluation, output) will need for a value
+  /// function of this many vectors, as the driver estimates them: a point-based solver with a
+  /// deadline stops that much before it, so that the whole command keeps its time limit.
+  /// Optional; does not change results without a deadline.
+  std::function<double(int64_t vectors)> finish_seconds;
 };
 
 class Solver {

@@ -47,7 +47,10 @@ bool AlphaSet::Add(Alpha a) {
 }
 
 void AlphaSet::RebuildRows() {
-  if (alphas_.size() > capacity_) capacity_ = std::max<size_t>(16, 2 * alphas_.size());
+  // Room for a quarter more (the copy is |S| x capacity doubles: on RockSample[7,8], 12,545
+  // states, doubling made the vectors cost three times their size); shrunk after a large prune.
+  const size_t k = alphas_.size();
+  if (k > capacity_ || 2 * k + 32 < capacity_) capacity_ = k + k / 4 + 16;
   rows_.assign(static_cast<size_t>(num_states_) * capacity_, 0.0);
   for (size_t j = 0; j < alphas_.size(); ++j) {
     const double* v = alphas_[j].v.data();

@@ -13,7 +13,7 @@ namespace ipomdpc::solve::point {
 
 BeliefSetState::BeliefSetState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : pm_(m, PointThreads(opts)), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
-      observer_(opts.observer) {
+      observer_(opts.observer), finish_seconds_(opts.finish_seconds) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   Add(SparseBelief::FromDense(m.start));
 }
@@ -74,13 +74,21 @@ SolveResult BeliefSetState::Finish(const std::string& solver, int iterations, bo
   res.stats.lower = Lower(0);
   res.stats.upper = Upper(0);
   res.stats.interrupted = StopControl::Interrupted();
-  res.stats.timed_out = !converged && !res.stats.interrupted && stop_.TimedOut();
+  res.stats.timed_out = !converged && !res.stats.interrupted && (stop_.TimedOut() || finish_reserve_hit_);
   res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
   ReportProgress(solver, true);
   if (res.stats.interrupted)  // said even without progress lines
     std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
                  solver.c_str(), *res.stats.lower, *res.stats.upper);
   return res;
+}
+
+bool BeliefSetState::OutOfTime() {
+  if (stop_.ShouldStop()) return true;
+  if (!finish_seconds_ || !stop_.HasDeadline()) return false;
+  if (stop_.Remaining() >= finish_seconds_(static_cast<int64_t>(lower_.size()))) return false;
+  finish_reserve_hit_ = true;
+  return true;
 }
 
 }  // namespace ipomdpc::solve::point

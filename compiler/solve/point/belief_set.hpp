@@ -42,6 +42,9 @@ class BeliefSetState {
   void ReportProgress(const std::string& solver, bool force = false);
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
   const StopControl& stop() const { return stop_; }
+  /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
+  /// handle the vectors found so far (SolverOptions::finish_seconds).
+  bool OutOfTime();
   int64_t peak_vectors = 0;
 
  private:
@@ -57,6 +60,8 @@ class BeliefSetState {
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
+  std::function<double(int64_t)> finish_seconds_;
+  bool finish_reserve_hit_ = false;
 };
 
 }  // namespace ipomdpc::solve::point

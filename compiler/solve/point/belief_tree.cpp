@@ -27,7 +27,7 @@ SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const St
       precision_(opts.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),
       progress_(opts.progress),
-      observer_(opts.observer) {
+      observer_(opts.observer), finish_seconds_(opts.finish_seconds) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   lower_.SetWorkers(pm_.workers());
   upper_.SetWorkers(pm_.workers());
@@ -155,7 +155,7 @@ SolveResult SearchState::Finish(const std::string& solver, int iterations, bool 
   res.stats.lower = Lower(root());
   res.stats.upper = Upper(root());
   res.stats.interrupted = StopControl::Interrupted();
-  res.stats.timed_out = !converged && !res.stats.interrupted && stop_.TimedOut();
+  res.stats.timed_out = !converged && !res.stats.interrupted && (stop_.TimedOut() || finish_reserve_hit_);
   res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
   ReportProgress(solver, true);
   if (res.stats.interrupted)  // said even without progress lines
@@ -178,6 +178,14 @@ SawtoothUpperBound InitSearchBounds(const PointModel& pm, const ir::Model& m, co
   }
   ActionVectors fib = FibVectors(pm, bo, &stop);
   return SawtoothUpperBound(CornerMax(fib.vectors), fib.vectors);
+}
+
+bool SearchState::OutOfTime() {
+  if (stop_.ShouldStop()) return true;
+  if (!finish_seconds_ || !stop_.HasDeadline()) return false;
+  if (stop_.Remaining() >= finish_seconds_(static_cast<int64_t>(lower_.size()))) return false;
+  finish_reserve_hit_ = true;
+  return true;
 }
 
 }  // namespace ipomdpc::solve::point

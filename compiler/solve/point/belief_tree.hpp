@@ -71,6 +71,9 @@ class SearchState {
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
 
   const StopControl& stop() const { return stop_; }
+  /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
+  /// handle the vectors found so far (SolverOptions::finish_seconds).
+  bool OutOfTime();
   double precision() const { return precision_; }
   int64_t backups = 0;
   int64_t peak_vectors = 0;
@@ -91,6 +94,8 @@ class SearchState {
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
+  std::function<double(int64_t)> finish_seconds_;
+  bool finish_reserve_hit_ = false;
 };
 
 /// Fills `lower` with the blind-policy vectors and returns the sawtooth over FIB.

@@ -14,7 +14,7 @@ class Hsvi2Search {
   Hsvi2Search(SearchState& st) : st_(st), g_(st.pm().discount()) {}
 
   void Explore(int n, int t, double eps_t) {
-    if (st_.stop().ShouldStop() || t > kMaxDepth) return;
+    if (st_.OutOfTime() || t > kMaxDepth) return;
     if (st_.Upper(n) - st_.Lower(n) <= eps_t) return;
     st_.Expand(n);
     st_.Refresh(n);
@@ -63,7 +63,7 @@ diag::Expected<SolveResult> Hsvi2::operator()(const ir::Model& m, const StopCont
       converged = true;
       break;
     }
-    if (stop.ShouldStop()) break;
+    if (st.OutOfTime()) break;
     search.Explore(st.root(), 0, TrialEpsilon(gap, opts_.precision, trials));
     ++trials;
     st.ReportProgress("hsvi2");

@@ -35,11 +35,11 @@ diag::Expected<SolveResult> Pbvi::operator()(const ir::Model& m, const StopContr
   int sweeps = 0;
   bool converged = false;
   auto gap = [&] { return st.Upper(0) - st.Lower(0); };
-  while (!stop.ShouldStop()) {
+  while (!st.OutOfTime()) {
     // Backup sweeps over the current set until the values settle.
-    for (int sweep = 0; sweep < 200 && !stop.ShouldStop(); ++sweep) {
+    for (int sweep = 0; sweep < 200 && !st.OutOfTime(); ++sweep) {
       double change = 0;
-      for (int i = 0; i < static_cast<int>(st.size()) && !stop.ShouldStop(); ++i) {
+      for (int i = 0; i < static_cast<int>(st.size()) && !st.OutOfTime(); ++i) {
         double old = st.Lower(i);
         BackupResult r = st.BackupLower(i);
         if (r.value > old + 1e-12 * (1 + std::abs(old))) {
@@ -61,7 +61,7 @@ diag::Expected<SolveResult> Pbvi::operator()(const ir::Model& m, const StopContr
     // Expansion.
     size_t n = st.size();
     bool grew = false;
-    for (size_t i = 0; i < n && !stop.ShouldStop(); ++i) {
+    for (size_t i = 0; i < n && !st.OutOfTime(); ++i) {
       SparseBelief best;
       double best_d = 0;
       for (int a = 0; a < A; ++a) {
@@ -79,7 +79,7 @@ diag::Expected<SolveResult> Pbvi::operator()(const ir::Model& m, const StopContr
         grew = true;
       }
     }
-    if (!grew && !stop.ShouldStop()) {
+    if (!grew && !st.OutOfTime()) {
       // The set is closed under sampling: one more sweep settles it.
       converged = false;
       if (sweeps > 100000) break;

@@ -18,7 +18,7 @@ void Gather(BeliefSetState& st, Rng& rng, int count) {
   const int A = st.pm().num_actions();
   int added = 0, attempts = 0;
   int cur = 0, steps = 0;
-  while (added < count && attempts < 20 * count && !st.stop().ShouldStop()) {
+  while (added < count && attempts < 20 * count && !st.OutOfTime()) {
     ++attempts;
     if (steps >= kWalkLength) {
       cur = 0;
@@ -54,7 +54,7 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
   int stages = 0;
   bool converged = false;
   auto gap = [&] { return st.Upper(0) - st.Lower(0); };
-  while (!stop.ShouldStop()) {
+  while (!st.OutOfTime()) {
     if (gap() <= opts_.precision) {
       converged = true;
       break;
@@ -67,7 +67,7 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
     for (int i = 0; i < n; ++i) unimproved[i] = i;
     double improvement = 0;
     const double settled = opts_.precision * (1 - st.pm().discount());
-    while (!unimproved.empty() && !stop.ShouldStop()) {
+    while (!unimproved.empty() && !st.OutOfTime()) {
       int pick = rng.Below(static_cast<int>(unimproved.size()));
       int i = unimproved[pick];
       BackupResult r = st.BackupLower(i);
@@ -91,7 +91,7 @@ diag::Expected<SolveResult> Perseus::operator()(const ir::Model& m, const StopCo
     ++stages;
     // The upper bound: one sweep over the whole set, latest added (deepest) first.
     double up_before = st.Upper(0);
-    for (int i = n - 1; i >= 0 && !stop.ShouldStop(); --i) st.BackupUpper(i);
+    for (int i = n - 1; i >= 0 && !st.OutOfTime(); --i) st.BackupUpper(i);
     double up_change = up_before - st.Upper(0);
     // Both bounds have settled on this set: grow it.
     if (improvement <= settled && up_change <= settled) Gather(st, rng, static_cast<int>(st.size()));

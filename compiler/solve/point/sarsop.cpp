@@ -55,7 +55,7 @@ class SarsopSearch {
 
  private:
   void SamplePoints(int n, double L, double U, double eps_t, int t) {
-    if (st_.stop().ShouldStop() || t > kMaxDepth) return;
+    if (st_.OutOfTime() || t > kMaxDepth) return;
     double lo = st_.Lower(n), up = st_.Upper(n);
     // The lower bound stands in for SARSOP's learned value prediction.
     if (lo <= L && up <= std::max(U, lo + eps_t)) {
@@ -132,7 +132,7 @@ diag::Expected<SolveResult> Sarsop::operator()(const ir::Model& m, const StopCon
       converged = true;
       break;
     }
-    if (stop.ShouldStop()) break;
+    if (st.OutOfTime()) break;
     search.Sample(TrialEpsilon(gap, opts_.precision, trials));
     ++trials;
     // Prune when the set has grown by 10%, but let pruning (a pass over the optimally reachable
