@@ -134,6 +134,7 @@ int Run(SolveCommand& c) {
   o.solver = c.solver.Options();
   o.merge_tolerance = c.solver.MergeTolerance();
   o.dumps = DumpsOf(c.model);
+  o.writes_solver_files = !c.output_prefix.empty();
   core::StopControl::InstallSignalHandler();
   auto result = pipeline::Run(m, o);
   if (!result) return ReportError(result.error());

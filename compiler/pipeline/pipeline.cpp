@@ -9,6 +9,7 @@
 #include "core/worker_pool.hpp"
 #include "emit/emitters.hpp"
 #include "policy/dump.hpp"
+#include "policy/extract.hpp"
 #include "solve/solver.hpp"
 
 namespace ipomdpc::pipeline {
@@ -53,6 +54,14 @@ std::string CanonicalOptions(const Options& o, const std::string& solver) {
 
 double PostSolveReserve(double time_limit) {
   return std::min(1.0, std::max(0.1 * time_limit, std::min(0.3, 0.25 * time_limit)));
+}
+
+double FinishSecondsEstimate(const ir::Model& m, int64_t vectors, bool writes_vectors) {
+  // The export of each vector and the plans' graph (policy::PlansSeconds), and written vectors
+  // (text); docs/point-solvers.md, "Time limits".
+  double t = 0.05 + policy::PlansSeconds(m, vectors);
+  if (writes_vectors) t += 3e-7 * static_cast<double>(vectors) * m.num_states();
+  return t;
 }
 
 namespace {
@@ -103,6 +112,10 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   // poll `budget` where their cost is unbounded: evaluation of large graphs) finish within it.
   solve::SolverOptions so = o.solver;
   so.solver = out.solver;
+  if (!so.point.finish_seconds)
+    so.point.finish_seconds = [&m, w = o.writes_solver_files](int64_t vectors) {
+      return FinishSecondsEstimate(m, vectors, w);
+    };
   auto solver = solve::MakeSolver(so);
   if (!solver) return solver.take_error();
   const core::StopControl budget(o.budget ? std::nullopt : so.time_limit);

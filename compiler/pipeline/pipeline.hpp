@@ -11,6 +11,7 @@
 // solver's own files); `ipomdpc pareto` runs solve and certify once per node budget
 // (pareto.hpp). Stages never talk through globals: one type crosses each boundary.
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -61,6 +62,9 @@ struct Options {
   /// BPI and NLP runs) instead of solver.time_limit; certification then runs to its end, so a
   /// value is always exact. Unset: solver.time_limit bounds the whole run (PostSolveReserve).
   const core::StopControl* budget = nullptr;
+  /// The caller writes the solver's own files after the run (solve -o): the point solvers'
+  /// finish_seconds counts writing their vectors.
+  bool writes_solver_files = false;
   Dumps dumps;
 };
 
@@ -89,5 +93,10 @@ std::string CanonicalOptions(const Options& options, const std::string& solver);
 /// and emission (a tenth, at least 0.3 s or a quarter of a shorter limit, at most 1 s); those
 /// stages stop at the limit itself.
 double PostSolveReserve(double time_limit);
+
+/// What the stages after a point-based solver will take for this many vectors on m (seconds):
+/// the default of PointOptions::finish_seconds in Run. `writes_vectors`: the vectors are also
+/// written out (solve -o).
+double FinishSecondsEstimate(const ir::Model& m, int64_t vectors, bool writes_vectors);
 
 }  // namespace ipomdpc::pipeline

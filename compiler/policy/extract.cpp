@@ -218,6 +218,16 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const PolicyGraph& graph
   return g;
 }
 
+double PlansSeconds(const ir::Model& m, int64_t vectors) {
+  // About a tenth of vectors x states pairs visited, each a T row times O rows, three passes;
+  // and the export of each vector (values, witness, successors).
+  const double S = m.num_states(), Z = m.num_observations(), A = std::max(1, m.num_actions());
+  const double row = (static_cast<double>(m.TransitionNonzeros()) / (A * S)) *
+                     (static_cast<double>(m.ObservationNonzeros()) / (A * S));
+  const double k = static_cast<double>(vectors);
+  return 0.1 * k * S * row * 3 * 1.5e-9 + 2e-9 * k * (S + Z);
+}
+
 diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf, ExtractReport* report,
                                     const EvaluateOptions& eval) {
   ExtractReport local;
@@ -254,6 +264,12 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   PolicyGraph g = ByBeliefs(m, vf, start_vec);
   Finish(m, g, Visits{}, 0, eval, rep);
   if (!use_successors || (rep.evaluated && !rep.lost_value) || core::StopControl::Interrupted()) return g;
+  if (eval.stop && eval.stop->HasDeadline() && eval.stop->Remaining() < PlansSeconds(m, K)) {
+    // Under a time limit: only when the plans' graph can be built and certified in time.
+    rep.message += std::string(rep.message.empty() ? "" : "; ") +
+                   "the solver's plans (worth the lower bound) were not tried: too little time left";
+    return g;
+  }
   // A point-based solver's plans (rooted): each vector is the backup of the vectors its plan
   // names, so followed from b0 they are worth exactly the value function there. Edges never
   // taken from b0 go to the start node and the nodes only they reached are dropped.

@@ -48,6 +48,12 @@ struct ExtractReport {
 /// both graphs when the belief-method one is worth less than the vectors at b0: the plans, with
 /// the edges never taken from b0 sent to the start node and the nodes never visited dropped
 /// (PruneUnvisited), are worth exactly the vectors there; the better of the two is returned.
+/// Seconds the plans' graph of a point-based solver's `vectors` vectors takes to build and
+/// certify on m (measured per element on search_and_safety, RockSample[7,8] and hallway:
+/// docs/point-solvers.md, "Time limits"). Under a time limit Extract tries the plans only when
+/// this much is left.
+double PlansSeconds(const ir::Model& m, int64_t vectors);
+
 diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf,
                                           ExtractReport* report = nullptr, const core::EvaluateOptions& eval = {});
 

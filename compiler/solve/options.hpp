@@ -28,6 +28,12 @@ struct PointOptions {
   /// Called after every trial / sweep with (seconds, lower, upper) at the start belief (for
   /// benchmarks: time to a gap, bounds over time). Optional; never changes results.
   std::function<void(double, double, double)> observer;
+  /// Seconds the stages after the solver (extraction, evaluation, output) will need for a value
+  /// function of this many vectors, as the pipeline estimates them
+  /// (pipeline::FinishSecondsEstimate): with a deadline the solver stops that much before it, so
+  /// that the whole command keeps its time limit. Optional; does not change results without a
+  /// deadline.
+  std::function<double(int64_t vectors)> finish_seconds;
 };
 
 /// Bounded policy iteration's schedule (solve/controller/bpi.hpp). Tolerances are relative to

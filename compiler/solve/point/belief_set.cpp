@@ -13,7 +13,7 @@ namespace ipomdpc::solve::point {
 
 BeliefSetState::BeliefSetState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : pm_(m, PointThreads(opts)), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
-      observer_(opts.point.observer) {
+      observer_(opts.point.observer), finish_(opts.point.finish_seconds) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   Add(SparseBelief::FromDense(m.start));
 }
@@ -74,7 +74,7 @@ SolveResult BeliefSetState::Finish(const std::string& solver, int iterations, bo
   res.stats.lower = Lower(0);
   res.stats.upper = Upper(0);
   res.stats.interrupted = StopControl::Interrupted();
-  res.stats.timed_out = !converged && !res.stats.interrupted && stop_.TimedOut();
+  res.stats.timed_out = !converged && !res.stats.interrupted && (stop_.TimedOut() || finish_.hit());
   res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
   ReportProgress(solver, true);
   if (res.stats.interrupted)  // said even without progress lines

@@ -12,6 +12,7 @@
 
 #include "solve/point/alpha_set.hpp"
 #include "solve/point/belief.hpp"
+#include "solve/point/point_common.hpp"
 #include "solve/point/sawtooth.hpp"
 #include "solve/solver.hpp"
 
@@ -47,6 +48,11 @@ class SearchState {
   SawtoothUpperBound& upper() { return upper_; }
 
   void Expand(int n);
+  /// Brings the bounds cached at n's children up to date (the new vectors and points since their
+  /// last look), the children split over the workers: what a trial step and a backup at n read
+  /// next. Each child is refreshed by one worker with its own scratch, so the values do not
+  /// depend on the thread count.
+  void Refresh(int n);
   double Lower(int n) { return lower_.Value(nodes_[n].b, &nodes_[n].lcache); }
   double Upper(int n);
   /// Backs up both bounds at n (expanding it); refreshes q_lower / q_upper. With `descended`
@@ -64,6 +70,9 @@ class SearchState {
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
 
   const StopControl& stop() const { return stop_; }
+  /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
+  /// handle the vectors found so far (PointOptions::finish_seconds).
+  bool OutOfTime() { return finish_.OutOfTime(stop_, lower_.size()); }
   double precision() const { return precision_; }
   int64_t backups = 0;
   int64_t peak_vectors = 0;
@@ -80,9 +89,11 @@ class SearchState {
   std::deque<TreeNode> nodes_;
   std::unordered_map<uint64_t, std::vector<int>> index_;  // lookup only, never iterated
   std::vector<Successor> succ_scratch_;
+  std::vector<int> children_;
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
+  FinishReserve finish_;
 };
 
 /// Fills `lower` with the blind-policy vectors and returns the sawtooth over FIB.

@@ -28,6 +28,14 @@ double TrialEpsilon(double gap, double precision, int trial) {
   return std::max(precision, ratios[static_cast<size_t>(trial) % ratios.size()] * gap);
 }
 
+bool FinishReserve::OutOfTime(const StopControl& stop, size_t vectors) {
+  if (stop.ShouldStop()) return true;
+  if (!seconds_ || !stop.HasDeadline()) return false;
+  if (stop.Remaining() >= seconds_(static_cast<int64_t>(vectors))) return false;
+  hit_ = true;
+  return true;
+}
+
 int PointThreads(const SolverOptions& opts) {
   return ResolveThreads(opts.threads);
 }

@@ -1,8 +1,11 @@
 #pragma once
 // Small helpers shared by the point-based solvers.
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <utility>
 
 #include "core/random.hpp"
 #include "diag/diagnostic.hpp"
@@ -24,6 +27,21 @@ std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m);
 /// gap near b0 quickly. Trials alternate between fractions (shallow trials tighten the upper
 /// bound, deeper ones the lower); env IPOMDPC_TRIAL_RATIO="r1,r2,..." overrides them.
 double TrialEpsilon(double gap, double precision, int trial);
+
+/// The solvers' stopping test under a time limit: at the limit or Ctrl-C, or when less time is
+/// left than the stages after the solver need for the vectors found so far
+/// (PointOptions::finish_seconds; the stats then say timed_out).
+class FinishReserve {
+ public:
+  explicit FinishReserve(std::function<double(int64_t)> seconds) : seconds_(std::move(seconds)) {}
+  bool OutOfTime(const StopControl& stop, size_t vectors);
+  /// OutOfTime stopped the solver for the reserve (before the limit itself).
+  bool hit() const { return hit_; }
+
+ private:
+  std::function<double(int64_t)> seconds_;
+  bool hit_ = false;
+};
 
 /// The point-based solvers' random generator: core's SplitMix64 (the same stream on every
 /// platform and library, unlike std::uniform_real_distribution).
