@@ -98,8 +98,9 @@ TEST(CanonicalOptions, DefaultsKeepTheirTextAndChangesAddALine) {
   n.solver.controller.nlp.restarts = 7;
   n.solver.controller.bpi.stall_iterations = 5;
   n.solver.controller.bpi.time_share = 0.25;
+  n.solver.point.trial_ratios = {0.5};
   EXPECT_EQ(CanonicalOptions(n, "incprune"),
-            standard + "bpi-time-share=0.25\nbpi-stall-iterations=5\nnlp-restarts=7\n");
+            standard + "trial-ratios=0.5\nbpi-time-share=0.25\nbpi-stall-iterations=5\nnlp-restarts=7\n");
   // Settings that do not change a converged result stay out.
   Options t;
   t.emit = EmitSettings{};
@@ -107,6 +108,7 @@ TEST(CanonicalOptions, DefaultsKeepTheirTextAndChangesAddALine) {
   t.solver.time_limit = 3;
   t.solver.progress = true;
   t.solver.controller.nlp.derivative_test = true;
+  t.solver.point.finish_seconds = [](int64_t) { return 1.0; };
   EXPECT_EQ(CanonicalOptions(t, "incprune"), standard);
 }
 
@@ -129,7 +131,9 @@ TEST(ParetoFront, PointsAreCertifiedAndMonotone) {
     auto ev = core::Evaluate(m, p.graph);
     ASSERT_TRUE(ev.ok());
     EXPECT_NEAR(ev->value_at_start, p.value, 1e-9);
-    if (i > 0) EXPECT_GE(p.value, (*pts)[i - 1].value);
+    if (i > 0) {
+      EXPECT_GE(p.value, (*pts)[i - 1].value);
+    }
   }
 }
 

@@ -28,6 +28,12 @@ std::string CanonicalSettings(const SolverOptions& o) {
   t += "seed=" + std::to_string(o.seed) + "\n";
   t += "lp=" + o.exact.lp + "\n";
   t += "prune-tolerance=" + ir::FormatDouble(o.exact.prune_tolerance) + "\n";
+  if (o.point.trial_ratios != PointOptions{}.trial_ratios) {
+    t += "trial-ratios=";
+    for (size_t i = 0; i < o.point.trial_ratios.size(); ++i)
+      t += (i ? "," : "") + ir::FormatDouble(o.point.trial_ratios[i]);
+    t += "\n";
+  }
   const ControllerOptions& c = o.controller;
   const ControllerOptions d;
   if (c.max_nodes) t += "max-nodes=" + std::to_string(*c.max_nodes) + "\n";

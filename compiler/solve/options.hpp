@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/policy_graph.hpp"
 
@@ -25,6 +26,10 @@ struct ExactOptions {
 /// Point-based solvers: pbvi, perseus, hsvi2, sarsop (docs/point-solvers.md).
 struct PointOptions {
   double precision = 1e-3;  ///< target gap between the bounds at the start belief
+  /// HSVI2 and SARSOP: trial k aims at trial_ratios[k mod size] times the current gap at b0,
+  /// never below `precision` (docs/point-solvers.md, "Trial precision"); empty: every trial
+  /// aims at `precision`.
+  std::vector<double> trial_ratios = {0.7, 0.35};
   /// Called after every trial / sweep with (seconds, lower, upper) at the start belief (for
   /// benchmarks: time to a gap, bounds over time). Optional; never changes results.
   std::function<void(double, double, double)> observer;

@@ -64,7 +64,7 @@ diag::Expected<SolveResult> Hsvi2::operator()(const ir::Model& m, const StopCont
       break;
     }
     if (st.OutOfTime()) break;
-    search.Explore(st.root(), 0, TrialEpsilon(gap, opts_.point.precision, trials));
+    search.Explore(st.root(), 0, TrialEpsilon(gap, opts_.point, trials));
     ++trials;
     st.ReportProgress("hsvi2");
   }

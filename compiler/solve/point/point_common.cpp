@@ -1,31 +1,14 @@
 #include "solve/point/point_common.hpp"
 
 #include <algorithm>
-#include <cstdlib>
-#include <string>
-#include <vector>
 
 #include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::point {
 
-double TrialEpsilon(double gap, double precision, int trial) {
-  static const std::vector<double> ratios = [] {
-    std::vector<double> r;
-    if (const char* e = std::getenv("IPOMDPC_TRIAL_RATIO")) {
-      std::string s(e);
-      size_t pos = 0;
-      while (pos < s.size()) {
-        size_t end = s.find(',', pos);
-        if (end == std::string::npos) end = s.size();
-        r.push_back(std::atof(s.substr(pos, end - pos).c_str()));
-        pos = end + 1;
-      }
-    }
-    if (r.empty()) r = {0.7, 0.35};
-    return r;
-  }();
-  return std::max(precision, ratios[static_cast<size_t>(trial) % ratios.size()] * gap);
+double TrialEpsilon(double gap, const PointOptions& o, int trial) {
+  if (o.trial_ratios.empty()) return o.precision;
+  return std::max(o.precision, o.trial_ratios[static_cast<size_t>(trial) % o.trial_ratios.size()] * gap);
 }
 
 bool FinishReserve::OutOfTime(const StopControl& stop, size_t vectors) {

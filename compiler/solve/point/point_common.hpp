@@ -20,13 +20,13 @@ int PointThreads(const SolverOptions& opts);
 /// An error when the model does not suit the point-based solvers (discount must be < 1).
 std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m);
 
-/// The precision a trial aims at: a fraction of the current gap at b0, never below the target
-/// precision. Trials for the full precision from the start go ~log(gap/precision)/log(1/gamma)
-/// levels deep, and their cost grows with the square of the depth (every node on the path
-/// rescans the vectors and points added since the last trial); shallow trials first close the
-/// gap near b0 quickly. Trials alternate between fractions (shallow trials tighten the upper
-/// bound, deeper ones the lower); env IPOMDPC_TRIAL_RATIO="r1,r2,..." overrides them.
-double TrialEpsilon(double gap, double precision, int trial);
+/// The precision a trial aims at: a fraction of the current gap at b0 (o.trial_ratios, in
+/// turn), never below the target precision. Trials for the full precision from the start go
+/// ~log(gap/precision)/log(1/gamma) levels deep, and their cost grows with the square of the
+/// depth (every node on the path rescans the vectors and points added since the last trial);
+/// shallow trials first close the gap near b0 quickly. Alternating fractions: shallow trials
+/// tighten the upper bound, deeper ones the lower.
+double TrialEpsilon(double gap, const PointOptions& o, int trial);
 
 /// The solvers' stopping test under a time limit: at the limit or Ctrl-C, or when less time is
 /// left than the stages after the solver need for the vectors found so far

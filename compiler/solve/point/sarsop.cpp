@@ -133,7 +133,7 @@ diag::Expected<SolveResult> Sarsop::operator()(const ir::Model& m, const StopCon
       break;
     }
     if (st.OutOfTime()) break;
-    search.Sample(TrialEpsilon(gap, opts_.point.precision, trials));
+    search.Sample(TrialEpsilon(gap, opts_.point, trials));
     ++trials;
     // Prune when the set has grown by 10%, but let pruning (a pass over the optimally reachable
     // tree) cost at most about as many belief visits as the backups did. Counted in work, not
