@@ -14,6 +14,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/models.hpp"
 
 namespace {
 
@@ -72,7 +73,8 @@ INSTANTIATE_TEST_SUITE_P(SharedBenchmarks, BoundsBracket,
                          ::testing::Values(Exact{"tiger.95.POMDP", 19.371368}, Exact{"cheese.95.POMDP", 3.486207},
                                            Exact{"mini-hall2.POMDP", 2.714281},
                                            Exact{"shuttle.95.POMDP", 32.889725},
-                                           Exact{"network.POMDP", 293.185287}));
+                                           Exact{"network.POMDP", 293.185287}),
+                         [](const auto& info) { return ipomdpc::support::CaseName(info.param.file); });
 
 TEST(BoundsCli, MissingFileIsAnErrorWithoutOutput) {
   CliRun r = Ipomdpc("bounds " + kPomdp + "no-such-model.POMDP --json");

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/models.hpp"
 
 namespace {
 
@@ -65,13 +66,7 @@ INSTANTIATE_TEST_SUITE_P(SharedBenchmarks, ConvergedExact,
                          ::testing::Values(Converged{"tiger.95.POMDP", 19.371368, 5},
                                            Converged{"cheese.95.POMDP", 3.486207, 6},
                                            Converged{"mini-hall2.POMDP", 2.714281, 8}),
-                         [](const auto& info) {
-                           std::string s = info.param.model;
-                           s = s.substr(0, s.find(".POMDP"));
-                           for (char& ch : s)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return s;
-                         });
+                         [](const auto& info) { return ipomdpc::support::CaseName(info.param.model); });
 
 // tiger.95's minimized graph has 5 nodes (three listen nodes, two open nodes). A tolerance larger
 // than the spread of the listen nodes' value vectors merges them into the start node: always
@@ -140,7 +135,9 @@ TEST(Compile, MaxNodesBoundsTheControllerSolversGraph) {
     EXPECT_LE(j["nodes"].size(), static_cast<size_t>(n));
     EXPECT_LE(j["certified_value"].get<double>(), kTigerUpper);
     // 8 nodes hold the 5-node optimal policy; bounded policy iteration finds it.
-    if (n == 8) EXPECT_NEAR(j["certified_value"].get<double>(), 19.371368, 1e-5);
+    if (n == 8) {
+      EXPECT_NEAR(j["certified_value"].get<double>(), 19.371368, 1e-5);
+    }
   }
   fs::remove(out);
   EXPECT_NE(Ipomdpc("compile " + kPomdp + "tiger.95.POMDP --max-nodes 0 -o " + out.string()).code, 0);

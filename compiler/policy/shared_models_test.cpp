@@ -99,12 +99,7 @@ INSTANTIATE_TEST_SUITE_P(Benchmarks, SharedModel,
                          ::testing::Values("tiger.95.POMDP", "cheese.95.POMDP", "mini-hall2.POMDP",
                                            "shuttle.95.POMDP", "network.POMDP", "1d.POMDP", "parr95.95.POMDP",
                                            "paint.95.POMDP", "4x3.95.POMDP", "hallway.POMDP"),
-                         [](const auto& info) {
-                           std::string s = info.param;
-                           for (char& c : s)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return s;
-                         });
+                         [](const auto& info) { return support::CaseName(info.param); });
 
 // tiger.95 solved exactly (incremental pruning to convergence): the minimized graph is the known
 // policy — listen; after two more "tiger-left" than "tiger-right" open the right door (and the

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 
 #include "pipeline/load.hpp"
 
@@ -52,6 +53,14 @@ ir::Model LoadModel(const std::string& name) {
   auto m = pipeline::LoadModel(ModelPath(name), {}, sink);
   EXPECT_TRUE(m.ok()) << name << ": " << (m.ok() ? "" : diag::Render(m.error()));
   return m.ok() ? std::move(*m) : ir::Model{};
+}
+
+std::string CaseName(const std::string& model) {
+  std::string s = model.substr(model.rfind('/') + 1);
+  s = s.substr(0, s.rfind('.'));
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
 }
 
 double SetDistance(const core::ValueFunction& x, const core::ValueFunction& y) {

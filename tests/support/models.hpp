@@ -26,6 +26,11 @@ std::string ModelPath(const std::string& name);
 /// A failed load fails the calling test and returns an empty model.
 ir::Model LoadModel(const std::string& name);
 
+/// A test-case name for a model named as for ModelPath: its file name without the extension,
+/// every character but letters and digits as '_' ("mini-hall2.POMDP" -> "mini_hall2"). For
+/// INSTANTIATE_TEST_SUITE_P, so CTest's names of parameterized cases are stable.
+std::string CaseName(const std::string& model);
+
 /// The distance between two vector sets: max over each vector of the sup-norm distance to the
 /// nearest vector of the other set, both ways (0 exactly when they hold the same vectors).
 double SetDistance(const core::ValueFunction& x, const core::ValueFunction& y);

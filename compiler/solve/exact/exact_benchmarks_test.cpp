@@ -54,7 +54,8 @@ TEST_P(BenchmarkTest, IncpruneAndWitnessReproduceTheExactValue) {
 INSTANTIATE_TEST_SUITE_P(Shared, BenchmarkTest,
                          ::testing::Values(Case{"tiger.95.POMDP", 19.371368, 477},
                                            Case{"cheese.95.POMDP", 3.486207, 444},
-                                           Case{"mini-hall2.POMDP", 2.714281, 440}));
+                                           Case{"mini-hall2.POMDP", 2.714281, 440}),
+                         [](const auto& info) { return support::CaseName(info.param.file); });
 
 // Optional: pomdp-solve's own answer on the same machine (skipped unless POMDP_SOLVE is set).
 TEST(PomdpSolve, SameValueAsPomdpSolveWhenAvailable) {
