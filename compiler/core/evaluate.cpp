@@ -81,7 +81,6 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
     return diag::Error(std::string("policy evaluation stopped by ") +
                        (StopControl::Interrupted() ? "an interrupt" : "the time limit") + " " + where);
   };
-  const bool budgeted = stop && (stop->HasDeadline() || StopControl::Interrupted());
   double error_bound = 0;
   if (horizon) {
     x = Eigen::VectorXd::Zero(dim);
@@ -163,6 +162,29 @@ double TransitionMass(const ir::Model& m) {
   return mt * mo;
 }
 
+// x = R + gamma P x for a graph's or controller's values (`apply`: x -> P x) by SolveDiscounted
+// from `guess`, with their residuals in *ev. Cut by the limit: an error, or with
+// opts.bound_when_cut the iterate so far and its error bound in *ev.
+diag::Expected<Eigen::VectorXd> SolveValues(const ir::Model& m, const ApplyFn& apply, const Eigen::VectorXd& R,
+                                            const Eigen::VectorXd& guess, const EvaluateOptions& opts,
+                                            Evaluation* ev) {
+  DiscountedSolveOptions so;
+  so.tolerance = opts.tolerance;
+  so.max_iterations = opts.max_iterations;
+  so.stop = opts.stop;
+  DiscountedSolution sol = SolveDiscounted(apply, TransitionMass(m), R, m.discount, guess, so);
+  if (sol.stopped) {
+    if (!opts.bound_when_cut)
+      return diag::Error(std::string("policy evaluation stopped by ") +
+                         (StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                         " before it converged");
+    ev->error_bound = std::max(sol.bound, std::numeric_limits<double>::min());
+  }
+  ev->residual = sol.residual;
+  ev->guess_residual = guess.size() > 0 ? sol.guess_residual : -1;
+  return std::move(sol.x);
+}
+
 // The controller's value without its matrix: (P x)(n, s) = sum_a psi(n, a) sum_s' T_a(s, s')
 // y_na(s'), y_na(s') = sum_z O_a(s', z) sum_n' eta(n, a, z, n') x(n', s'), node by node (one
 // O pass and one T_a product per node and action, no storage), in parallel over nodes.
@@ -219,28 +241,15 @@ diag::Expected<Evaluation> SolveMatrixFree(const ir::Model& m, int num_nodes, in
     }
     pool->Run(num_nodes, [&](int n, int worker) { node_rows(n, x.data(), out->data(), scratch[worker]); });
   };
-  DiscountedSolveOptions so;
-  so.tolerance = opts.tolerance;
-  so.max_iterations = opts.max_iterations;
-  so.stop = opts.stop;
-  DiscountedSolution sol = SolveDiscounted(apply, TransitionMass(m), R, m.discount, guess, so);
   Evaluation ev;
-  if (sol.stopped) {
-    if (!opts.bound_when_cut)
-      return diag::Error(std::string("policy evaluation stopped by ") +
-                         (StopControl::Interrupted() ? "an interrupt" : "the time limit") +
-                         " before it converged");
-    ev.error_bound = std::max(sol.bound, std::numeric_limits<double>::min());
-  }
-  ev.residual = sol.residual;
-  ev.guess_residual = guess.size() > 0 ? sol.guess_residual : -1;
+  auto x = SolveValues(m, apply, R, guess, opts, &ev);
+  if (!x) return x.take_error();
   ev.V.resize(num_nodes, S);
   for (int n = 0; n < num_nodes; ++n)
-    for (int s = 0; s < S; ++s) ev.V(n, s) = sol.x[static_cast<int64_t>(n) * S + s];
+    for (int s = 0; s < S; ++s) ev.V(n, s) = (*x)[static_cast<int64_t>(n) * S + s];
   ev.value_at_start = num_nodes > 0 ? ev.V.row(start).dot(m.start) : 0.0;
   return ev;
 }
-
 
 // The stacked value vectors of a graph that carries them (the solver's), as a starting point.
 Eigen::VectorXd ValuesOf(const PolicyGraph& g, int S) {
@@ -308,26 +317,14 @@ diag::Expected<Evaluation> SolveVisited(const ir::Model& m, const PolicyGraph& g
       rows(x.data(), out->data(), task * kChunk, std::min(n_pairs, (task + 1) * kChunk));
     });
   };
-  DiscountedSolveOptions so;
-  so.tolerance = opts.tolerance;
-  so.max_iterations = opts.max_iterations;
-  so.stop = opts.stop;
-  DiscountedSolution sol = SolveDiscounted(apply, TransitionMass(m), R, m.discount, guess, so);
   Evaluation ev;
-  if (sol.stopped) {
-    if (!opts.bound_when_cut)
-      return diag::Error(std::string("policy evaluation stopped by ") +
-                         (StopControl::Interrupted() ? "an interrupt" : "the time limit") +
-                         " before it converged");
-    ev.error_bound = std::max(sol.bound, std::numeric_limits<double>::min());
-  }
-  ev.residual = sol.residual;
-  ev.guess_residual = guess.size() > 0 ? sol.guess_residual : -1;
+  auto x = SolveValues(m, apply, R, guess, opts, &ev);
+  if (!x) return x.take_error();
   ev.visited_pairs = n_pairs;
   ev.V = Eigen::MatrixXd::Zero(g.num_nodes(), S);
   if (values.size() > 0)
     for (int n = 0; n < g.num_nodes(); ++n) ev.V.row(n) = g.values[n].transpose();
-  for (int64_t i = 0; i < n_pairs; ++i) ev.V(v.pairs[i].first, v.pairs[i].second) = sol.x[i];
+  for (int64_t i = 0; i < n_pairs; ++i) ev.V(v.pairs[i].first, v.pairs[i].second) = (*x)[i];
   ev.value_at_start = ev.V.row(g.start).dot(m.start);
   return ev;
 }

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <limits>
 
 #include "solve/point/belief_tree.hpp"
@@ -65,22 +64,9 @@ void BeliefSetState::ReportProgress(const std::string& solver, bool force) {
 }
 
 SolveResult BeliefSetState::Finish(const std::string& solver, int iterations, bool converged) {
-  SolveResult res;
-  res.value_function = lower_.Export(pm_.num_states(), pm_.num_observations());
-  res.stats.solver = solver;
-  res.stats.iterations = iterations;
-  res.stats.converged = converged;
-  res.stats.seconds = stop_.Elapsed();
-  res.stats.lower = Lower(0);
-  res.stats.upper = Upper(0);
-  res.stats.interrupted = StopControl::Interrupted();
-  res.stats.timed_out = !converged && !res.stats.interrupted && (stop_.TimedOut() || finish_.hit());
-  res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
-  ReportProgress(solver, true);
-  if (res.stats.interrupted)  // said even without progress lines
-    std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
-                 solver.c_str(), *res.stats.lower, *res.stats.upper);
-  return res;
+  return FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
+                   Lower(0), Upper(0), std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())),
+                   stop_, finish_, [&] { ReportProgress(solver, true); });
 }
 
 }  // namespace ipomdpc::solve::point

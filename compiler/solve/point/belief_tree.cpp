@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <limits>
 
@@ -49,6 +48,40 @@ void SearchState::Refresh(int n) {
   });
 }
 
+int SearchState::GreedyUpperAction(int n) {
+  Expand(n);
+  Refresh(n);
+  int best_a = 0;
+  double best_q = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < pm_.num_actions(); ++a) {
+    const double q = UpperQ(n, a);
+    nodes_[n].q_upper[a] = q;
+    if (q > best_q) {
+      best_q = q;
+      best_a = a;
+    }
+  }
+  return best_a;
+}
+
+SolveResult SearchState::RunTrials(const std::string& solver, const PointOptions& o,
+                                   const std::function<void(double eps)>& trial) {
+  int trials = 0;
+  bool converged = false;
+  while (true) {
+    const double gap = Upper(root()) - Lower(root());
+    if (gap <= o.precision) {
+      converged = true;
+      break;
+    }
+    if (OutOfTime()) break;
+    trial(TrialEpsilon(gap, o, trials));
+    ++trials;
+    ReportProgress(solver);
+  }
+  return Finish(solver, trials, converged);
+}
+
 int SearchState::NodeFor(SparseBelief b, int depth) {
   uint64_t h = b.Hash();
   auto& bucket = index_[h];
@@ -88,19 +121,11 @@ double SearchState::Upper(int n) {
   return upper_.Value(nodes_[n].b, &nodes_[n].ucache);
 }
 
-double SearchState::UpperQ(int n, int a) {
+double SearchState::Q(int n, int a, double (SearchState::*bound)(int)) {
   Expand(n);
   double q = nodes_[n].reward[a];
   const double g = pm_.discount();
-  for (const Edge& e : nodes_[n].edges[a]) q += g * e.p * Upper(e.child);
-  return q;
-}
-
-double SearchState::LowerQ(int n, int a) {
-  Expand(n);
-  double q = nodes_[n].reward[a];
-  const double g = pm_.discount();
-  for (const Edge& e : nodes_[n].edges[a]) q += g * e.p * Lower(e.child);
+  for (const Edge& e : nodes_[n].edges[a]) q += g * e.p * (this->*bound)(e.child);
   return q;
 }
 
@@ -146,22 +171,9 @@ void SearchState::ReportProgress(const std::string& solver, bool force) {
 }
 
 SolveResult SearchState::Finish(const std::string& solver, int iterations, bool converged) {
-  SolveResult res;
-  res.value_function = lower_.Export(pm_.num_states(), pm_.num_observations());
-  res.stats.solver = solver;
-  res.stats.iterations = iterations;
-  res.stats.converged = converged;
-  res.stats.seconds = stop_.Elapsed();
-  res.stats.lower = Lower(root());
-  res.stats.upper = Upper(root());
-  res.stats.interrupted = StopControl::Interrupted();
-  res.stats.timed_out = !converged && !res.stats.interrupted && (stop_.TimedOut() || finish_.hit());
-  res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
-  ReportProgress(solver, true);
-  if (res.stats.interrupted)  // said even without progress lines
-    std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
-                 solver.c_str(), *res.stats.lower, *res.stats.upper);
-  return res;
+  return FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
+                   Lower(root()), Upper(root()), std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())),
+                   stop_, finish_, [&] { ReportProgress(solver, true); });
 }
 
 SawtoothUpperBound InitSearchBounds(const PointModel& pm, const ir::Model& m, const StopControl& stop,

@@ -61,13 +61,21 @@ class SearchState {
   /// an older upper Q is still an upper bound (the bound only decreases).
   void Backup(int n, int descended = -1);
   /// Q_upper(n, a) from the children's current upper bounds.
-  double UpperQ(int n, int a);
-  double LowerQ(int n, int a);
+  double UpperQ(int n, int a) { return Q(n, a, &SearchState::Upper); }
+  /// A trial's step at n: expands n, refreshes its children, records every action's upper Q in
+  /// q_upper and returns the action best by it (ties: the lowest).
+  int GreedyUpperAction(int n);
+  double LowerQ(int n, int a) { return Q(n, a, &SearchState::Lower); }
 
   /// Prints a progress line when due (or forced).
   void ReportProgress(const std::string& solver, bool force = false);
   /// Assembles the result (lower-bound vectors, bounds at the root, stop reason).
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
+  /// The search solvers' outer loop: `trial(eps)`, each aimed at TrialEpsilon of the current
+  /// gap at the root, then a progress line, until the gap is at most o.precision (converged)
+  /// or OutOfTime; returns Finish.
+  SolveResult RunTrials(const std::string& solver, const PointOptions& o,
+                        const std::function<void(double eps)>& trial);
 
   const StopControl& stop() const { return stop_; }
   /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
@@ -78,6 +86,8 @@ class SearchState {
   int64_t peak_vectors = 0;
 
  private:
+  /// r(n, a) + gamma sum_z p(z) bound(child z), expanding n.
+  double Q(int n, int a, double (SearchState::*bound)(int));
   int NodeFor(SparseBelief b, int depth);
 
   const ir::Model& m_;

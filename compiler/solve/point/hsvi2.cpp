@@ -1,8 +1,5 @@
 #include "solve/point/hsvi2.hpp"
 
-#include <cmath>
-#include <limits>
-
 #include "solve/point/belief_tree.hpp"
 #include "solve/point/point_common.hpp"
 
@@ -16,19 +13,7 @@ class Hsvi2Search {
   void Explore(int n, int t, double eps_t) {
     if (st_.OutOfTime() || t > kMaxDepth) return;
     if (st_.Upper(n) - st_.Lower(n) <= eps_t) return;
-    st_.Expand(n);
-    st_.Refresh(n);
-    const int A = st_.pm().num_actions();
-    int best_a = 0;
-    double best_q = -std::numeric_limits<double>::infinity();
-    for (int a = 0; a < A; ++a) {
-      double q = st_.UpperQ(n, a);
-      st_.node(n).q_upper[a] = q;
-      if (q > best_q) {
-        best_q = q;
-        best_a = a;
-      }
-    }
+    const int best_a = st_.GreedyUpperAction(n);
     double next_eps = eps_t / g_;
     int best_child = -1;
     double best_score = 0;
@@ -55,20 +40,7 @@ diag::Expected<SolveResult> Hsvi2::operator()(const ir::Model& m, const StopCont
   if (auto err = CheckPointModel(m)) return *err;
   SearchState st(m, opts_, stop);
   Hsvi2Search search(st);
-  int trials = 0;
-  bool converged = false;
-  while (true) {
-    double gap = st.Upper(st.root()) - st.Lower(st.root());
-    if (gap <= opts_.point.precision) {
-      converged = true;
-      break;
-    }
-    if (st.OutOfTime()) break;
-    search.Explore(st.root(), 0, TrialEpsilon(gap, opts_.point, trials));
-    ++trials;
-    st.ReportProgress("hsvi2");
-  }
-  return st.Finish("hsvi2", trials, converged);
+  return st.RunTrials("hsvi2", opts_.point, [&](double eps) { search.Explore(st.root(), 0, eps); });
 }
 
 }  // namespace ipomdpc::solve::point

@@ -1,6 +1,8 @@
 #include "solve/point/point_common.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <utility>
 
 #include "solve/worker_pool.hpp"
 
@@ -17,6 +19,27 @@ bool FinishReserve::OutOfTime(const StopControl& stop, size_t vectors) {
   if (stop.Remaining() >= seconds_(static_cast<int64_t>(vectors))) return false;
   hit_ = true;
   return true;
+}
+
+SolveResult FinishRun(ValueFunction vf, const std::string& solver, int iterations, bool converged, double lower,
+                      double upper, int64_t peak_vectors, const StopControl& stop, const FinishReserve& finish,
+                      const std::function<void()>& report) {
+  SolveResult res;
+  res.value_function = std::move(vf);
+  res.stats.solver = solver;
+  res.stats.iterations = iterations;
+  res.stats.converged = converged;
+  res.stats.seconds = stop.Elapsed();
+  res.stats.lower = lower;
+  res.stats.upper = upper;
+  res.stats.interrupted = StopControl::Interrupted();
+  res.stats.timed_out = !converged && !res.stats.interrupted && (stop.TimedOut() || finish.hit());
+  res.stats.peak_vectors = peak_vectors;
+  report();
+  if (res.stats.interrupted)  // said even without progress lines
+    std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
+                 solver.c_str(), lower, upper);
+  return res;
 }
 
 int PointThreads(const SolverOptions& opts) {

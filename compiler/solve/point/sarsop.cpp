@@ -66,22 +66,10 @@ class SarsopSearch {
       return;
     }
     if (up - lo <= 1e-12 * (1 + std::abs(up))) return;
-    st_.Expand(n);
-    st_.Refresh(n);
-    const int A = st_.pm().num_actions();
-    int best_a = 0;
-    double best_qu = -std::numeric_limits<double>::infinity();
-    double best_ql = -std::numeric_limits<double>::infinity();
-    for (int a = 0; a < A; ++a) {
-      double qu = st_.UpperQ(n, a);
-      st_.node(n).q_upper[a] = qu;
-      if (qu > best_qu) {
-        best_qu = qu;
-        best_a = a;
-      }
-    }
+    const int best_a = st_.GreedyUpperAction(n);
     // Lower Q values from the last backup here (stale values are still lower bounds).
-    for (int a = 0; a < A; ++a) best_ql = std::max(best_ql, st_.node(n).q_lower[a]);
+    double best_ql = -std::numeric_limits<double>::infinity();
+    for (int a = 0; a < st_.pm().num_actions(); ++a) best_ql = std::max(best_ql, st_.node(n).q_lower[a]);
     double Lp = std::max(L, best_ql);
     double Up = std::max(U, std::max(best_ql, lo) + eps_t);
     const auto& edges = st_.node(n).edges[best_a];
@@ -122,19 +110,10 @@ diag::Expected<SolveResult> Sarsop::operator()(const ir::Model& m, const StopCon
   if (auto err = CheckPointModel(m)) return *err;
   SearchState st(m, opts_, stop);
   SarsopSearch search(st, opts_.point.precision);
-  int trials = 0;
-  bool converged = false;
   size_t pruned_at = st.lower().size();
   int64_t prune_visits = 0;
-  while (true) {
-    double gap = st.Upper(st.root()) - st.Lower(st.root());
-    if (gap <= opts_.point.precision) {
-      converged = true;
-      break;
-    }
-    if (st.OutOfTime()) break;
-    search.Sample(TrialEpsilon(gap, opts_.point, trials));
-    ++trials;
+  return st.RunTrials("sarsop", opts_.point, [&](double eps) {
+    search.Sample(eps);
     // Prune when the set has grown by 10%, but let pruning (a pass over the optimally reachable
     // tree) cost at most about as many belief visits as the backups did. Counted in work, not
     // seconds, so that results do not depend on the machine's speed.
@@ -142,9 +121,7 @@ diag::Expected<SolveResult> Sarsop::operator()(const ir::Model& m, const StopCon
       prune_visits += search.PruneVectors();
       pruned_at = st.lower().size();
     }
-    st.ReportProgress("sarsop");
-  }
-  return st.Finish("sarsop", trials, converged);
+  });
 }
 
 }  // namespace ipomdpc::solve::point
