@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <ostream>
 #include <string>
 
 #include "support/cli.hpp"
@@ -52,6 +53,8 @@ struct Exact {
   const char* file;
   double value;  // pomdp-solve's converged V(b0), shared/benchmarks/README.md
 };
+// What gtest prints for the parameter (CTest's names): the model, not the struct's bytes.
+void PrintTo(const Exact& c, std::ostream* os) { *os << c.file; }
 
 class BoundsBracket : public ::testing::TestWithParam<Exact> {};
 

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <ostream>
 #include <string>
 
 #include "support/cli.hpp"
@@ -43,6 +44,8 @@ struct Converged {
   double pomdp_solve_value;
   int pomdp_solve_reachable_nodes;
 };
+// What gtest prints for the parameter (CTest's names): the model, not the struct's bytes.
+void PrintTo(const Converged& c, std::ostream* os) { *os << c.model; }
 
 class ConvergedExact : public ::testing::TestWithParam<Converged> {};
 

@@ -8,11 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "ir/model.hpp"
 #include "sema/lower.hpp"
@@ -23,7 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadAll(const fs::path& p) { return support::ReadFile(p); }
 
 std::string Outcome(const std::string& path, bool* failed) {
   diag::Sink sink;
@@ -46,7 +42,6 @@ TEST(BadIpomdp, EachCaseGivesExactlyItsExpectedMessage) {
     if (e.path().extension() == ".ipomdp") cases.push_back(e.path());
   std::sort(cases.begin(), cases.end());
   ASSERT_GE(cases.size(), 30u);
-  const bool update = std::getenv("IPOMDPC_UPDATE_GOLDENS") != nullptr;
   for (const auto& path : cases) {
     SCOPED_TRACE(path.string());
     // CPU time of this process (the front end is single-threaded), not wall clock: a loaded
@@ -60,14 +55,7 @@ TEST(BadIpomdp, EachCaseGivesExactlyItsExpectedMessage) {
     EXPECT_LT(seconds, 2.0)
         << "CPU seconds: a bad model must be rejected quickly (enormous sizes are estimated, not allocated)";
     EXPECT_NE(got.find(": error: "), std::string::npos) << got;
-    fs::path expected_path = path;
-    expected_path.replace_extension(".expected");
-    if (update) {
-      std::ofstream(expected_path, std::ios::binary) << got;
-      continue;
-    }
-    ASSERT_TRUE(fs::exists(expected_path)) << "missing " << expected_path;
-    EXPECT_EQ(got, ReadAll(expected_path));
+    support::ExpectAsRecorded(path, got);
   }
 }
 

@@ -1,6 +1,9 @@
 #pragma once
-// Reading a whole file in a test.
+// Reading a whole file in a test, and comparing output with an expected file.
 
+#include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +17,21 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// A test's output `got` against the expected file of `input` (its extension replaced by
+/// ".expected"), or with IPOMDPC_UPDATE_GOLDENS set written there (review the diff). Returns
+/// false when it wrote the file.
+inline bool ExpectAsRecorded(const std::filesystem::path& input, const std::string& got) {
+  std::filesystem::path expected = input;
+  expected.replace_extension(".expected");
+  if (std::getenv("IPOMDPC_UPDATE_GOLDENS") != nullptr) {
+    std::ofstream(expected, std::ios::binary) << got;
+    return false;
+  }
+  EXPECT_TRUE(std::filesystem::exists(expected)) << "missing " << expected;
+  EXPECT_EQ(got, ReadFile(expected));
+  return true;
 }
 
 }  // namespace ipomdpc::support

@@ -6,11 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "parse/cassandra/parser.hpp"
 #include "support/files.hpp"
@@ -38,21 +35,13 @@ TEST(BadInputs, EachCaseGivesExactlyItsExpectedMessage) {
     if (e.path().extension() == ".POMDP") cases.push_back(e.path());
   std::sort(cases.begin(), cases.end());
   ASSERT_GE(cases.size(), 20u);
-  const bool update = std::getenv("IPOMDPC_UPDATE_GOLDENS") != nullptr;
   for (const auto& path : cases) {
     SCOPED_TRACE(path.string());
     diag::Sink sink;
     auto m = ParseCassandraFile(path.string(), {}, sink);
     const std::string got = Outcome(sink, m);
     EXPECT_FALSE(m.ok());
-    fs::path expected_path = path;
-    expected_path.replace_extension(".expected");
-    if (update) {
-      std::ofstream(expected_path, std::ios::binary) << got;
-      continue;
-    }
-    ASSERT_TRUE(fs::exists(expected_path)) << "missing " << expected_path;
-    EXPECT_EQ(got, ReadAll(expected_path));
+    if (!support::ExpectAsRecorded(path, got)) continue;
     // The same from memory.
     diag::Sink sink2;
     auto m2 = ParseCassandra(std::make_shared<diag::SourceFile>(path.string(), ReadAll(path)), {}, sink2);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 
 #include "solve/solver.hpp"
@@ -34,6 +35,8 @@ struct Case {
   double value;  // README: exact V(b0), pomdp-solve converged (6 decimals)
   int epochs;    // README: pomdp-solve incprune epochs
 };
+// What gtest prints for the parameter (CTest's names): the model, not the struct's bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }
 
 class BenchmarkTest : public ::testing::TestWithParam<Case> {};
 
