@@ -16,6 +16,8 @@ add_library(ipomdpc_solve_point STATIC
 target_link_libraries(ipomdpc_solve_point PUBLIC ipomdpc_solve_core PRIVATE fmt::fmt ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_point_test SOURCES point_solvers_test.cpp LIBS ipomdpc_solve ipomdpc_solve_point)
+  ipomdpc_add_test(solve_point_sparse_kernels_test SOURCES sparse_kernels_test.cpp
+    LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_parse_cassandra ipomdpc_sema)
 endif()
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_point_benchmarks_test SOURCES point_benchmarks_test.cpp
