@@ -9,20 +9,18 @@ namespace ipomdpc::driver {
 void AddExportCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("export", "Write a model in another format (canonical Cassandra .POMDP, or POMDPX)");
   struct Args {
-    std::string model, format, output;
-    LoadOptions load;
+    ModelFlags model;
+    std::string format, output;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("MODEL", args->model, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   cmd->add_option("--format", args->format, "Output format (default: pomdpx for a .pomdpx output, else pomdp)")
       ->check(CLI::IsMember({"pomdp", "pomdpx"}));
   cmd->add_option("-o,--output", args->output, "Output file ('-' for stdout)")->required();
-  AddModelOptions(cmd, args->load);
+  AddModelFlags(cmd, args->model, "MODEL");
   cmd->callback([args] {
-    diag::Sink sink;
-    auto model = LoadModel(args->model, args->load, sink);
-    PrintDiagnostics(sink);
-    if (!model) return SetExitCode(ReportError(model.error()));
+    int exit_code = kExitOk;
+    auto model = LoadForCommand(args->model, &exit_code);
+    if (!model) return SetExitCode(exit_code);
     const bool x = args->format == "pomdpx" ||
                    (args->format.empty() && args->output.size() > 7 &&
                     args->output.compare(args->output.size() - 7, 7, ".pomdpx") == 0);

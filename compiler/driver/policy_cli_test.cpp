@@ -13,9 +13,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <ostream>
 #include <string>
 
-#include "cli_test_run.hpp"
+#include "support/cli.hpp"
+#include "support/models.hpp"
 
 namespace {
 
@@ -24,9 +26,9 @@ namespace fs = std::filesystem;
 const std::string kPomdp = std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/";
 constexpr double kTigerUpper = 19.3721;  // SARSOP's upper bound at precision 1e-3
 
-using ipomdpc::testing::CliRun;
-using ipomdpc::testing::Ipomdpc;
-using ipomdpc::testing::Slurp;
+using ipomdpc::support::CliRun;
+using ipomdpc::support::Ipomdpc;
+using ipomdpc::support::ReadFile;
 
 nlohmann::json SolveJson(const std::string& model, const std::string& extra = "") {
   CliRun r = Ipomdpc("solve " + kPomdp + model + " --solver incprune --lp dense --json -q " + extra);
@@ -42,6 +44,8 @@ struct Converged {
   double pomdp_solve_value;
   int pomdp_solve_reachable_nodes;
 };
+// What gtest prints for the parameter (CTest's names): the model, not the struct's bytes.
+void PrintTo(const Converged& c, std::ostream* os) { *os << c.model; }
 
 class ConvergedExact : public ::testing::TestWithParam<Converged> {};
 
@@ -65,13 +69,7 @@ INSTANTIATE_TEST_SUITE_P(SharedBenchmarks, ConvergedExact,
                          ::testing::Values(Converged{"tiger.95.POMDP", 19.371368, 5},
                                            Converged{"cheese.95.POMDP", 3.486207, 6},
                                            Converged{"mini-hall2.POMDP", 2.714281, 8}),
-                         [](const auto& info) {
-                           std::string s = info.param.model;
-                           s = s.substr(0, s.find(".POMDP"));
-                           for (char& ch : s)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return s;
-                         });
+                         [](const auto& info) { return ipomdpc::support::CaseName(info.param.model); });
 
 // tiger.95's minimized graph has 5 nodes (three listen nodes, two open nodes). A tolerance larger
 // than the spread of the listen nodes' value vectors merges them into the start node: always
@@ -121,7 +119,7 @@ TEST(MergeTolerance, CompileMergesTooAndSaysWhatItLost) {
                      out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("--merge-tolerance 1000: 5 -> 1 nodes"), std::string::npos) << r.err;
-  auto j = nlohmann::json::parse(Slurp(out));
+  auto j = nlohmann::json::parse(ReadFile(out));
   fs::remove(out);
   EXPECT_EQ(j["nodes"].size(), 1u);
   EXPECT_NEAR(j["certified_value"].get<double>(), -20.0, 1e-9);
@@ -136,11 +134,13 @@ TEST(Compile, MaxNodesBoundsTheControllerSolversGraph) {
         Ipomdpc("compile " + kPomdp + "tiger.95.POMDP --solver bpi --quiet --format json --max-nodes " +
                 std::to_string(n) + " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
-    auto j = nlohmann::json::parse(Slurp(out));
+    auto j = nlohmann::json::parse(ReadFile(out));
     EXPECT_LE(j["nodes"].size(), static_cast<size_t>(n));
     EXPECT_LE(j["certified_value"].get<double>(), kTigerUpper);
     // 8 nodes hold the 5-node optimal policy; bounded policy iteration finds it.
-    if (n == 8) EXPECT_NEAR(j["certified_value"].get<double>(), 19.371368, 1e-5);
+    if (n == 8) {
+      EXPECT_NEAR(j["certified_value"].get<double>(), 19.371368, 1e-5);
+    }
   }
   fs::remove(out);
   EXPECT_NE(Ipomdpc("compile " + kPomdp + "tiger.95.POMDP --max-nodes 0 -o " + out.string()).code, 0);

@@ -4,29 +4,37 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <limits>
+#include <optional>
 
 #include "ir/belief.hpp"
-#include "policy/evaluate.hpp"
+#include "core/evaluate.hpp"
+#include "core/visits.hpp"
 #include "policy/minimize.hpp"
-#include "policy/visits.hpp"
 
 namespace ipomdpc::policy {
 
+using core::EvaluateOptions;
+using core::PolicyGraph;
+using core::Visits;
+
 namespace {
+
+// |backup of node i's vector at state s through its successors' vectors - the vector there|.
+double BackupError(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha, int i, int s) {
+  const int a = g.action[i];
+  double v = m.R(s, a);
+  for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
+    for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
+      v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
+  return std::abs(v - alpha[i][s]);
+}
 
 // One-step backup of node i's vector through its successors' vectors (max-norm residual).
 double BackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
                       int i) {
-  const int S = m.num_states();
-  const int a = g.action[i];
   double worst = 0;
-  for (int s = 0; s < S; ++s) {
-    double v = m.R(s, a);
-    for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
-      for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
-        v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
-    worst = std::max(worst, std::abs(v - alpha[i][s]));
-  }
+  for (int s = 0; s < m.num_states(); ++s) worst = std::max(worst, BackupError(m, g, alpha, i, s));
   return worst;
 }
 
@@ -34,14 +42,7 @@ double BackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vecto
 double VisitedBackupResidual(const ir::Model& m, const PolicyGraph& g, const std::vector<Eigen::VectorXd>& alpha,
                              const Visits& visits) {
   double worst = 0;
-  for (const auto& [i, s] : visits.pairs) {
-    const int a = g.action[i];
-    double v = m.R(s, a);
-    for (ir::SparseMatrix::InnerIterator t(m.T[a], s); t; ++t)
-      for (ir::SparseMatrix::InnerIterator o(m.O[a], t.col()); o; ++o)
-        v += m.discount * t.value() * o.value() * alpha[g.Next(i, static_cast<int>(o.col()))][t.col()];
-    worst = std::max(worst, std::abs(v - alpha[i][s]));
-  }
+  for (const auto& [i, s] : visits.pairs) worst = std::max(worst, BackupError(m, g, alpha, i, s));
   return worst;
 }
 
@@ -53,7 +54,7 @@ std::string Fmt(double v) {
 
 // The graph of the solver's own successor choices: node i = vector i. Successors the solver left
 // open (-1) go to the start vector; `missing` counts those an observation can reach.
-PolicyGraph FromSuccessors(const ir::Model& m, const solve::ValueFunction& vf, int start_vec, int* missing) {
+PolicyGraph FromSuccessors(const ir::Model& m, const core::ValueFunction& vf, int start_vec, int* missing) {
   const auto& vs = vf.vectors;
   const int K = static_cast<int>(vs.size()), S = m.num_states(), Z = m.num_observations();
   PolicyGraph g;
@@ -83,7 +84,7 @@ PolicyGraph FromSuccessors(const ir::Model& m, const solve::ValueFunction& vf, i
 
 // The belief method: a node per vector reached; successors are the vectors best at the updated
 // beliefs, from the belief at which the node was first reached (breadth-first from b0).
-PolicyGraph ByBeliefs(const ir::Model& m, const solve::ValueFunction& vf, int start_vec) {
+PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int start_vec) {
   const auto& vs = vf.vectors;
   const int K = static_cast<int>(vs.size()), Z = m.num_observations();
   PolicyGraph g;
@@ -125,7 +126,7 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   if (visits.index.empty()) {
     for (int i = 0; i < g.num_nodes(); ++i)
       rep.backup_residual = std::max(rep.backup_residual, BackupResidual(m, g, g.values, i));
-  } else if (dim <= kDirectMaxDimUnbudgeted) {
+  } else if (dim <= core::kDirectMaxDimUnbudgeted) {
     rep.backup_residual = VisitedBackupResidual(m, g, g.values, visits);
   } else {
     residual_from_evaluation = true;  // the evaluation starts from g.values and measures it
@@ -139,7 +140,7 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   EvaluateOptions eo = eval;
   eo.bound_when_cut = true;
   if (!visits.index.empty()) eo.visits = &visits;
-  auto ev = Evaluate(m, g, eo);
+  auto ev = core::Evaluate(m, g, eo);
   if (residual_from_evaluation) {
     rep.backup_residual = ev && ev->guess_residual >= 0 ? ev->guess_residual : 0;
     rep.closed = rep.backup_residual <= tol;
@@ -147,7 +148,7 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   if (ev && ev->error_bound > 0) {  // cut: bounds only; the values stay the solver's
     rep.value_bounds = {ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound};
     ev = diag::Error(std::string("policy evaluation stopped by ") +
-                     (solve::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                     (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
                      " (value within [" + Fmt(rep.value_bounds->first) + ", " +
                      Fmt(rep.value_bounds->second) + "])");
   }
@@ -173,9 +174,61 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   rep.message = msg;
 }
 
+// The node best at b0 by its value vector (ties: lowest index), as ValueFunction::BestAt.
+int BestNodeAt(const std::vector<Eigen::VectorXd>& values, const Eigen::VectorXd& b) {
+  int best = -1;
+  double best_v = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i].dot(b);
+    if (v > best_v) {
+      best_v = v;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
-diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFunction& vf, ExtractReport* report,
+diag::Expected<PolicyGraph> Extract(const ir::Model& m, const PolicyGraph& graph, ExtractReport* report,
+                                    const EvaluateOptions& eval) {
+  ExtractReport local;
+  ExtractReport& rep = report ? *report : local;
+  rep = ExtractReport{};
+  const int N = graph.num_nodes();
+  if (N == 0 || graph.values.size() != static_cast<size_t>(N))
+    return diag::Error("a solver's policy graph needs a value vector per node");
+  if (graph.num_observations != m.num_observations() ||
+      graph.next.size() != static_cast<size_t>(N) * graph.num_observations)
+    return diag::Error("the solver's policy graph does not fit the model's observations");
+  for (int x : graph.next)
+    if (x < 0 || x >= N) return diag::Error("the solver's policy graph has a successor out of range");
+  for (int n = 0; n < N; ++n) {
+    if (graph.values[n].size() != m.num_states())
+      return diag::Error("alpha vector size does not match the model's states");
+    if (graph.action[n] < 0 || graph.action[n] >= m.num_actions()) return diag::Error("alpha vector action out of range");
+  }
+  // As FromSuccessors for the closed value function of these vectors and successors.
+  PolicyGraph g = graph;
+  g.start = BestNodeAt(g.values, m.start);
+  rep.solver_value = g.values[g.start].dot(m.start);
+  rep.from_successors = true;
+  g = RemoveUnreachable(g);
+  Finish(m, g, Visits{}, 0, eval, rep);
+  return g;
+}
+
+double PlansSeconds(const ir::Model& m, int64_t vectors) {
+  // About a tenth of vectors x states pairs visited, each a T row times O rows, three passes;
+  // and the export of each vector (values, witness, successors).
+  const double S = m.num_states(), Z = m.num_observations(), A = std::max(1, m.num_actions());
+  const double row = (static_cast<double>(m.TransitionNonzeros()) / (A * S)) *
+                     (static_cast<double>(m.ObservationNonzeros()) / (A * S));
+  const double k = static_cast<double>(vectors);
+  return 0.1 * k * S * row * 3 * 1.5e-9 + 2e-9 * k * (S + Z);
+}
+
+diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf, ExtractReport* report,
                                     const EvaluateOptions& eval) {
   ExtractReport local;
   ExtractReport& rep = report ? *report : local;
@@ -210,7 +263,13 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFuncti
   // (each node looks one step ahead at the final set), but not always.
   PolicyGraph g = ByBeliefs(m, vf, start_vec);
   Finish(m, g, Visits{}, 0, eval, rep);
-  if (!use_successors || (rep.evaluated && !rep.lost_value) || solve::StopControl::Interrupted()) return g;
+  if (!use_successors || (rep.evaluated && !rep.lost_value) || core::StopControl::Interrupted()) return g;
+  if (eval.stop && eval.stop->HasDeadline() && eval.stop->Remaining() < PlansSeconds(m, K)) {
+    // Under a time limit: only when the plans' graph can be built and certified in time.
+    rep.message += std::string(rep.message.empty() ? "" : "; ") +
+                   "the solver's plans (worth the lower bound) were not tried: too little time left";
+    return g;
+  }
   // A point-based solver's plans (rooted): each vector is the backup of the vectors its plan
   // names, so followed from b0 they are worth exactly the value function there. Edges never
   // taken from b0 go to the start node and the nodes only they reached are dropped.
@@ -221,7 +280,7 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFuncti
   PolicyGraph p = FromSuccessors(m, vf, start_vec, &missing);
   Visits visits;
   const int before = p.num_nodes();
-  p = PruneUnvisited(m, p, VisitedPairs(m, p, kMaxVisitedPairs), &visits);
+  p = core::PruneUnvisited(m, p, core::VisitedPairs(m, p, kMaxVisitedPairs), &visits);
   plans.unvisited_nodes = before - p.num_nodes();
   Finish(m, p, visits, missing, eval, plans);
   // The plans' graph is larger (every vector it names): kept when it is worth clearly more, by

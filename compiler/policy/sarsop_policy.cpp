@@ -22,7 +22,7 @@ class Reader {
   Reader(const std::shared_ptr<const diag::SourceFile>& file, const ir::Model& m)
       : file_(file), text_(file->text()), m_(m) {}
 
-  diag::Expected<solve::ValueFunction> Run() {
+  diag::Expected<core::ValueFunction> Run() {
     try {
       return Read();
     } catch (const Failure& f) {
@@ -61,7 +61,7 @@ class Reader {
     return v;
   }
 
-  solve::ValueFunction Read() {
+  core::ValueFunction Read() {
     if (auto err = xml::Load(doc_, text_)) Fail(err->first, err->second + " (a SARSOP .policy is XML)");
     if (auto err = xml::CheckOneRoot(text_, doc_)) Fail(err->first, err->second);
     const pugi::xml_node root = doc_.document_element();
@@ -90,7 +90,7 @@ class Reader {
       Fail(xml::AttrAt(text_, av, "vectorLength"), "vectorLength " + std::to_string(len) + " does not match the model's " +
                                                        std::to_string(S) + " states");
     const int64_t declared = IntAttr(av, "numVectors", 0, int64_t{1} << 40, "");
-    solve::ValueFunction vf;
+    core::ValueFunction vf;
     vf.closed = false;
     for (pugi::xml_node v = av.first_child(); v; v = v.next_sibling()) {
       if (v.type() == pugi::node_pcdata) Fail(xml::TextAt(text_, v), "unexpected text in <AlphaVector>");
@@ -98,7 +98,7 @@ class Reader {
       const std::string_view tag = v.name();
       if (tag != "Vector" && tag != "SparseVector")
         Fail(xml::At(text_, v), "unexpected element <" + std::string(tag) + "> in <AlphaVector>: expected <Vector> or <SparseVector>");
-      solve::AlphaVector a;
+      core::AlphaVector a;
       a.action = static_cast<int>(IntAttr(v, "action", 0, A - 1,
                                           ("is out of range: the model has " + std::to_string(A) + " actions").c_str()));
       IntAttr(v, "obsValue", 0, 0, "is out of range: numObsValue is 1");
@@ -152,17 +152,17 @@ std::string Escape(const std::string& s) {
 
 }  // namespace
 
-diag::Expected<solve::ValueFunction> ReadSarsopPolicy(const std::shared_ptr<const diag::SourceFile>& file,
+diag::Expected<core::ValueFunction> ReadSarsopPolicy(const std::shared_ptr<const diag::SourceFile>& file,
                                                       const ir::Model& m) {
   return Reader(file, m).Run();
 }
 
-std::string WriteSarsopPolicy(const solve::ValueFunction& vf, const ir::Model& m) {
+std::string WriteSarsopPolicy(const core::ValueFunction& vf, const ir::Model& m) {
   std::string out = "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<Policy version=\"0.1\" type=\"value\" model=\"" +
                     Escape(m.name) + "\">\n";
   out += "<AlphaVector vectorLength=\"" + std::to_string(m.num_states()) + "\" numObsValue=\"1\" numVectors=\"" +
          std::to_string(vf.vectors.size()) + "\">\n";
-  for (const solve::AlphaVector& a : vf.vectors) {
+  for (const core::AlphaVector& a : vf.vectors) {
     out += "<Vector action=\"" + std::to_string(a.action) + "\" obsValue=\"0\">";
     for (Eigen::Index s = 0; s < a.values.size(); ++s) {
       if (s) out += ' ';

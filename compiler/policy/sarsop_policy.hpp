@@ -15,16 +15,16 @@
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "solve/value_function.hpp"
+#include "core/value_function.hpp"
 
 namespace ipomdpc::policy {
 
 /// Reads a .policy's vectors for model `m` (sizes checked; closed = false, no successors).
-diag::Expected<solve::ValueFunction> ReadSarsopPolicy(const std::shared_ptr<const diag::SourceFile>& file,
+diag::Expected<core::ValueFunction> ReadSarsopPolicy(const std::shared_ptr<const diag::SourceFile>& file,
                                                       const ir::Model& m);
 
 /// Writes the vectors as pomdpsol does (dense <Vector>s, numbers in their shortest exact form),
 /// so that pomdpeval/pomdpsim/polgraph read them and ReadSarsopPolicy gives them back exactly.
-std::string WriteSarsopPolicy(const solve::ValueFunction& vf, const ir::Model& m);
+std::string WriteSarsopPolicy(const core::ValueFunction& vf, const ir::Model& m);
 
 }  // namespace ipomdpc::policy

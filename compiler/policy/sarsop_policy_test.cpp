@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "policy/test_models.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::policy {
 namespace {
@@ -12,8 +12,8 @@ std::shared_ptr<diag::SourceFile> File(const std::string& text) {
 }
 
 TEST(SarsopPolicy, WriteThenReadGivesTheSameVectors) {
-  const ir::Model m = testing::Tiger95();
-  solve::ValueFunction vf;
+  const ir::Model m = support::Tiger95();
+  core::ValueFunction vf;
   vf.vectors.push_back({Eigen::Vector2d(19.371068, 19.371068), 0, {}, {}});
   vf.vectors.push_back({Eigen::Vector2d(1.0 / 3, -81.59750000000001), 2, {}, {}});
   vf.vectors.push_back({Eigen::Vector2d(-1e-300, 6.02214076e23), 1, {}, {}});
@@ -39,7 +39,7 @@ TEST(SarsopPolicy, ReadsPomdpsolsDenseAndSparseVectors) {
       "<Vector action=\"0\" obsValue=\"0\">24.6954 3.01448 </Vector>\n"
       "<SparseVector action=\"2\" obsValue=\"0\"><Entry>1 -81.5975</Entry></SparseVector>\n"
       "</AlphaVector> </Policy>\n";
-  auto vf = ReadSarsopPolicy(File(text), testing::Tiger95());
+  auto vf = ReadSarsopPolicy(File(text), support::Tiger95());
   ASSERT_TRUE(vf.ok()) << diag::Render(vf.error());
   ASSERT_EQ(vf->vectors.size(), 2u);
   EXPECT_EQ(vf->vectors[0].values(1), 3.01448);
@@ -50,7 +50,7 @@ TEST(SarsopPolicy, ReadsPomdpsolsDenseAndSparseVectors) {
 
 TEST(SarsopPolicy, SizesAreCheckedAgainstTheModel) {
   auto check = [](const std::string& body, const std::string& want) {
-    auto vf = ReadSarsopPolicy(File("<Policy type=\"value\">\n" + body + "\n</Policy>\n"), testing::Tiger95());
+    auto vf = ReadSarsopPolicy(File("<Policy type=\"value\">\n" + body + "\n</Policy>\n"), support::Tiger95());
     ASSERT_FALSE(vf.ok());
     EXPECT_EQ(diag::Render(vf.error()), want);
   };

@@ -7,13 +7,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "parse/pomdpx/reader.hpp"
+#include "support/files.hpp"
 
 namespace ipomdpc {
 namespace {
@@ -27,7 +25,6 @@ TEST(BadPomdpx, EachCaseGivesExactlyItsExpectedMessage) {
     if (e.path().extension() == ".pomdpx") cases.push_back(e.path());
   std::sort(cases.begin(), cases.end());
   ASSERT_GE(cases.size(), 50u);
-  const bool update = std::getenv("IPOMDPC_UPDATE_GOLDENS") != nullptr;
   for (const auto& path : cases) {
     SCOPED_TRACE(path.string());
     const std::clock_t start = std::clock();
@@ -39,17 +36,7 @@ TEST(BadPomdpx, EachCaseGivesExactlyItsExpectedMessage) {
     got += m.ok() ? "(read without error)\n" : diag::Render(m.error());
     EXPECT_FALSE(m.ok()) << got;
     EXPECT_LT(seconds, 1.0) << "CPU seconds: a bad model must be rejected quickly";
-    fs::path expected_path = path;
-    expected_path.replace_extension(".expected");
-    if (update) {
-      std::ofstream(expected_path, std::ios::binary) << got;
-      continue;
-    }
-    ASSERT_TRUE(fs::exists(expected_path)) << "missing " << expected_path;
-    std::ifstream in(expected_path, std::ios::binary);
-    std::stringstream want;
-    want << in.rdbuf();
-    EXPECT_EQ(got, want.str());
+    support::ExpectAsRecorded(path, got);
   }
 }
 

@@ -1,4 +1,7 @@
-# Golden files: one CTest entry per case folder under cases/ (ctest -R golden_<case>).
+# Golden files: one CTest entry per case folder under cases/ (ctest -R golden_<case>). A case pins
+# the emitted files (expected.hpp, .h, .json, .dot), or the diagnostics, and the canonical texts
+# of the middle stages it lists (expected.ast, expected.ir, expected.policy: --dump). Every model
+# in models/ has a case with its syntax tree and IR.
 # Each case's checked-in expected.hpp / expected.h is also compiled into a replay program that
 # must reproduce the compiler's actions on sampled observations (run_golden.sh), and with the
 # firmware flags by runtime_golden_headers (g++, clang++, arm-none-eabi-g++).
@@ -64,9 +67,8 @@ if(json_cases AND IPOMDPC_BUILD_TESTS)
   file(CONFIGURE OUTPUT ${gen}/json_roundtrip_headers.inc CONTENT "${json_headers}")
   file(CONFIGURE OUTPUT ${gen}/json_roundtrip_cases.inc CONTENT "${json_cases}")
   ipomdpc_add_test(golden_json_roundtrip_test SOURCES json_roundtrip_test.cpp
-                   LIBS ipomdpc_policy ipomdpc_parse_cassandra ipomdpc_sema ipomdpc_runtime nlohmann_json::nlohmann_json)
+                   LIBS ipomdpc_policy ipomdpc_runtime ipomdpc_test_support nlohmann_json::nlohmann_json LABELS golden)
   target_include_directories(golden_json_roundtrip_test PRIVATE ${gen} ${PROJECT_SOURCE_DIR}/compiler)
-  set_tests_properties(golden_json_roundtrip_test PROPERTIES LABELS golden)
 endif()
 
 # docs/images/victim_search_policy.svg is the Graphviz rendering of the victim_search golden DOT

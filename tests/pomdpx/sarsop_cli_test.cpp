@@ -18,14 +18,16 @@
 #include <set>
 #include <sstream>
 
-#include "driver/cli_test_run.hpp"
+#include "support/cli.hpp"
+#include "support/files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using ipomdpc::testing::CliRun;
-using ipomdpc::testing::Ipomdpc;
-using ipomdpc::testing::Slurp;
+using ipomdpc::support::CliRun;
+using ipomdpc::support::Ipomdpc;
+
+std::string Slurp(const fs::path& p) { return ipomdpc::support::ReadFile(p); }
 
 const std::string kPomdp = std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/";
 

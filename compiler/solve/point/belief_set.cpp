@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <limits>
 
 #include "solve/point/belief_tree.hpp"
@@ -13,7 +12,7 @@ namespace ipomdpc::solve::point {
 
 BeliefSetState::BeliefSetState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : pm_(m, PointThreads(opts)), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
-      observer_(opts.observer) {
+      observer_(opts.point.observer), finish_(opts.point.finish_seconds) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   Add(SparseBelief::FromDense(m.start));
 }
@@ -65,22 +64,9 @@ void BeliefSetState::ReportProgress(const std::string& solver, bool force) {
 }
 
 SolveResult BeliefSetState::Finish(const std::string& solver, int iterations, bool converged) {
-  SolveResult res;
-  res.value_function = lower_.Export(pm_.num_states(), pm_.num_observations());
-  res.stats.solver = solver;
-  res.stats.iterations = iterations;
-  res.stats.converged = converged;
-  res.stats.seconds = stop_.Elapsed();
-  res.stats.lower = Lower(0);
-  res.stats.upper = Upper(0);
-  res.stats.interrupted = StopControl::Interrupted();
-  res.stats.timed_out = !converged && !res.stats.interrupted && stop_.TimedOut();
-  res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
-  ReportProgress(solver, true);
-  if (res.stats.interrupted)  // said even without progress lines
-    std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
-                 solver.c_str(), *res.stats.lower, *res.stats.upper);
-  return res;
+  return FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
+                   Lower(0), Upper(0), std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())),
+                   stop_, finish_, [&] { ReportProgress(solver, true); });
 }
 
 }  // namespace ipomdpc::solve::point

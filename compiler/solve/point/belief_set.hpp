@@ -11,10 +11,9 @@
 
 #include "solve/point/alpha_set.hpp"
 #include "solve/point/belief.hpp"
+#include "solve/point/point_common.hpp"
 #include "solve/point/sawtooth.hpp"
-#include "solve/progress.hpp"
 #include "solve/solver.hpp"
-#include "solve/stop.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -42,6 +41,9 @@ class BeliefSetState {
   void ReportProgress(const std::string& solver, bool force = false);
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
   const StopControl& stop() const { return stop_; }
+  /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
+  /// handle the vectors found so far (PointOptions::finish_seconds).
+  bool OutOfTime() { return finish_.OutOfTime(stop_, lower_.size()); }
   int64_t peak_vectors = 0;
 
  private:
@@ -57,6 +59,7 @@ class BeliefSetState {
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
+  FinishReserve finish_;
 };
 
 }  // namespace ipomdpc::solve::point

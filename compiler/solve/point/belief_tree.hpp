@@ -12,10 +12,9 @@
 
 #include "solve/point/alpha_set.hpp"
 #include "solve/point/belief.hpp"
+#include "solve/point/point_common.hpp"
 #include "solve/point/sawtooth.hpp"
-#include "solve/progress.hpp"
 #include "solve/solver.hpp"
-#include "solve/stop.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -49,6 +48,11 @@ class SearchState {
   SawtoothUpperBound& upper() { return upper_; }
 
   void Expand(int n);
+  /// Brings the bounds cached at n's children up to date (the new vectors and points since their
+  /// last look), the children split over the workers: what a trial step and a backup at n read
+  /// next. Each child is refreshed by one worker with its own scratch, so the values do not
+  /// depend on the thread count.
+  void Refresh(int n);
   double Lower(int n) { return lower_.Value(nodes_[n].b, &nodes_[n].lcache); }
   double Upper(int n);
   /// Backs up both bounds at n (expanding it); refreshes q_lower / q_upper. With `descended`
@@ -57,20 +61,33 @@ class SearchState {
   /// an older upper Q is still an upper bound (the bound only decreases).
   void Backup(int n, int descended = -1);
   /// Q_upper(n, a) from the children's current upper bounds.
-  double UpperQ(int n, int a);
-  double LowerQ(int n, int a);
+  double UpperQ(int n, int a) { return Q(n, a, &SearchState::Upper); }
+  /// A trial's step at n: expands n, refreshes its children, records every action's upper Q in
+  /// q_upper and returns the action best by it (ties: the lowest).
+  int GreedyUpperAction(int n);
+  double LowerQ(int n, int a) { return Q(n, a, &SearchState::Lower); }
 
   /// Prints a progress line when due (or forced).
   void ReportProgress(const std::string& solver, bool force = false);
   /// Assembles the result (lower-bound vectors, bounds at the root, stop reason).
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
+  /// The search solvers' outer loop: `trial(eps)`, each aimed at TrialEpsilon of the current
+  /// gap at the root, then a progress line, until the gap is at most o.precision (converged)
+  /// or OutOfTime; returns Finish.
+  SolveResult RunTrials(const std::string& solver, const PointOptions& o,
+                        const std::function<void(double eps)>& trial);
 
   const StopControl& stop() const { return stop_; }
+  /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
+  /// handle the vectors found so far (PointOptions::finish_seconds).
+  bool OutOfTime() { return finish_.OutOfTime(stop_, lower_.size()); }
   double precision() const { return precision_; }
   int64_t backups = 0;
   int64_t peak_vectors = 0;
 
  private:
+  /// r(n, a) + gamma sum_z p(z) bound(child z), expanding n.
+  double Q(int n, int a, double (SearchState::*bound)(int));
   int NodeFor(SparseBelief b, int depth);
 
   const ir::Model& m_;
@@ -82,9 +99,11 @@ class SearchState {
   std::deque<TreeNode> nodes_;
   std::unordered_map<uint64_t, std::vector<int>> index_;  // lookup only, never iterated
   std::vector<Successor> succ_scratch_;
+  std::vector<int> children_;
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
+  FinishReserve finish_;
 };
 
 /// Fills `lower` with the blind-policy vectors and returns the sawtooth over FIB.

@@ -17,8 +17,8 @@
 #include <limits>
 
 #include "ir/model.hpp"
-#include "solve/stop.hpp"
-#include "solve/value_function.hpp"
+#include "core/stop.hpp"
+#include "core/value_function.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -33,7 +33,7 @@ struct ImproveOptions {
   /// Stop after the sweep that brings the value at b0 to this (the guide's value there: what
   /// the vectors promise).
   double target = std::numeric_limits<double>::infinity();
-  const StopControl* stop = nullptr;
+  const core::StopControl* stop = nullptr;
 };
 
 struct ImproveReport {
@@ -48,7 +48,8 @@ struct ImproveReport {
 /// cannot occur) whose vectors are its graph's values, or lower bounds on them; `guide`: the
 /// vectors whose policy picks the beliefs (any set). Returns a closed, rooted value function.
 /// Requires discount < 1.
-ValueFunction ImproveAtBeliefs(const ir::Model& m, const ValueFunction& seed, const ValueFunction& guide,
-                               const ImproveOptions& opts = {}, ImproveReport* report = nullptr);
+core::ValueFunction ImproveAtBeliefs(const ir::Model& m, const core::ValueFunction& seed,
+                                     const core::ValueFunction& guide,
+                                     const ImproveOptions& opts = {}, ImproveReport* report = nullptr);
 
 }  // namespace ipomdpc::solve::point

@@ -7,20 +7,20 @@
 
 #include <string>
 
-#include "parse/cassandra/parser.hpp"
 #include "policy/certify.hpp"
 #include "solve/point/belief.hpp"
 #include "solve/point/bounds.hpp"
 #include "solve/point/improve.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve::point {
 namespace {
 
 TEST(ImproveAtBeliefs, GivesClosedPlansWorthTheirValueFromTheBlindController) {
-  diag::Sink sink;
-  auto m = parse::ParseCassandraFile(std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/hallway.POMDP", {}, sink);
-  ASSERT_TRUE(m.ok());
+  const ir::Model hallway = support::LoadModel("hallway.POMDP");
+  const ir::Model* m = &hallway;
+  ASSERT_GT(m->num_states(), 0);
   // The seed: one node per action, each its own successor for every observation, valued by
   // the blind iteration (a lower bound on each self-loop's value).
   PointModel pm(*m);
@@ -36,7 +36,7 @@ TEST(ImproveAtBeliefs, GivesClosedPlansWorthTheirValueFromTheBlindController) {
   }
   SolverOptions so;
   so.solver = "sarsop";
-  so.precision = 0.3;
+  so.point.precision = 0.3;
   auto solver = MakeSolver(so);
   ASSERT_TRUE(solver.ok());
   StopControl stop(std::nullopt);

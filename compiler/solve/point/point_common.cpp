@@ -1,31 +1,45 @@
 #include "solve/point/point_common.hpp"
 
 #include <algorithm>
-#include <cstdlib>
-#include <string>
-#include <vector>
+#include <cstdio>
+#include <utility>
 
 #include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::point {
 
-double TrialEpsilon(double gap, double precision, int trial) {
-  static const std::vector<double> ratios = [] {
-    std::vector<double> r;
-    if (const char* e = std::getenv("IPOMDPC_TRIAL_RATIO")) {
-      std::string s(e);
-      size_t pos = 0;
-      while (pos < s.size()) {
-        size_t end = s.find(',', pos);
-        if (end == std::string::npos) end = s.size();
-        r.push_back(std::atof(s.substr(pos, end - pos).c_str()));
-        pos = end + 1;
-      }
-    }
-    if (r.empty()) r = {0.7, 0.35};
-    return r;
-  }();
-  return std::max(precision, ratios[static_cast<size_t>(trial) % ratios.size()] * gap);
+double TrialEpsilon(double gap, const PointOptions& o, int trial) {
+  if (o.trial_ratios.empty()) return o.precision;
+  return std::max(o.precision, o.trial_ratios[static_cast<size_t>(trial) % o.trial_ratios.size()] * gap);
+}
+
+bool FinishReserve::OutOfTime(const StopControl& stop, size_t vectors) {
+  if (stop.ShouldStop()) return true;
+  if (!seconds_ || !stop.HasDeadline()) return false;
+  if (stop.Remaining() >= seconds_(static_cast<int64_t>(vectors))) return false;
+  hit_ = true;
+  return true;
+}
+
+SolveResult FinishRun(ValueFunction vf, const std::string& solver, int iterations, bool converged, double lower,
+                      double upper, int64_t peak_vectors, const StopControl& stop, const FinishReserve& finish,
+                      const std::function<void()>& report) {
+  SolveResult res;
+  res.value_function = std::move(vf);
+  res.stats.solver = solver;
+  res.stats.iterations = iterations;
+  res.stats.converged = converged;
+  res.stats.seconds = stop.Elapsed();
+  res.stats.lower = lower;
+  res.stats.upper = upper;
+  res.stats.interrupted = StopControl::Interrupted();
+  res.stats.timed_out = !converged && !res.stats.interrupted && (stop.TimedOut() || finish.hit());
+  res.stats.peak_vectors = peak_vectors;
+  report();
+  if (res.stats.interrupted)  // said even without progress lines
+    std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
+                 solver.c_str(), lower, upper);
+  return res;
 }
 
 int PointThreads(const SolverOptions& opts) {

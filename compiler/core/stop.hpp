@@ -1,0 +1,38 @@
+#pragma once
+// Cooperative stopping for long work: a wall-clock deadline (--time-limit) and Ctrl-C.
+// Solvers poll ShouldStop() between units of work and return their best complete result.
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+
+namespace ipomdpc::core {
+
+class StopControl {
+ public:
+  using Clock = std::chrono::steady_clock;
+  StopControl() : start_(Clock::now()) {}
+  explicit StopControl(std::optional<double> time_limit_seconds) : StopControl() {
+    if (time_limit_seconds) deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(*time_limit_seconds));
+  }
+  bool ShouldStop() const { return Interrupted() || TimedOut(); }
+  bool TimedOut() const { return deadline_ && Clock::now() >= *deadline_; }
+  bool HasDeadline() const { return deadline_.has_value(); }
+  static bool Interrupted() { return interrupted_.load(std::memory_order_relaxed); }
+  double Elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  /// Seconds left before the deadline (infinity when there is none).
+  double Remaining() const;
+
+  /// Installs a SIGINT handler that sets the interrupted flag (a second Ctrl-C kills as usual).
+  static void InstallSignalHandler();
+  static void Interrupt() { interrupted_.store(true); }  // for tests and the handler
+  static void ResetInterrupt() { interrupted_.store(false); }
+
+ private:
+  Clock::time_point start_;
+  std::optional<Clock::time_point> deadline_;
+  static std::atomic<bool> interrupted_;
+};
+
+}  // namespace ipomdpc::core
