@@ -2,13 +2,15 @@
 // - resource limits: a model declaring 10^12 states (either format) fails in milliseconds of CPU
 //   time, without allocating, with an error naming the sizes; --time-limit and Ctrl-C (SIGINT)
 //   stop every solver (`solve`, `compile`, `pareto`) within 1 s of overshoot with a valid
-//   best-so-far result, and --time-limit bounds a whole `compile`;
+//   best-so-far result (in the optimised build; under the sanitizers within a generous guard,
+//   see ExpectStopsWithin), and --time-limit bounds a whole `compile`;
 // - determinism: every model compiles to byte-identical output with 1 and 2 threads and from
 //   different working directories;
 // - degenerate models (tests/hardening/degenerate/): each either compiles or fails with a clear
 //   error, and no output ever holds a NaN or an infinity; discount 1 with --horizon is evaluated
 //   over the horizon.
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -17,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -52,34 +55,51 @@ RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, 
   return ipomdpc::support::RunProgram(kExe, args, {cwd, sigint_after, kill_after, deadline});
 }
 
-// The bound: a time limit or Ctrl-C is honoured within 1 s of overshoot.
+// A time limit or Ctrl-C is honoured within kOvershoot, asserted in the optimised build, where
+// the figure means something. Worst measure (below) over 20 repetitions of ResourceLimits.* in the
+// release build at load 9-12 on 2 cores (four other builds running): 0.21 s (pareto, SIGINT),
+// 0.04 s (compile --solver hsvi2 --time-limit 2), every --time-limit run on search_and_safety
+// below 0 (its whole run took at most 0.70 CPU s at a 1-s limit); worst wall-clock overshoot
+// 2.5 s (incprune on search_and_safety, waiting for a core). The bound is 1 s, 5x that worst.
 constexpr double kOvershoot = 1.0;
 
-// Checks that a run stopped within kOvershoot of its deadline (RunIpomdpc's `deadline`, or the
-// moment SIGINT was sent). On an idle machine that is its wall-clock time. On a loaded one (CTest
-// runs tests in parallel; CI's sanitizer stage ran at load 9 on 2 cores) a process waits for a
-// core and its wall-clock overshoot says little, so the overshoot is also measured by the
-// process's own progress, its CPU time (with its Ipopt child's), and the smallest measure counts:
+// Under the sanitizers (ASan+UBSan, about 6x slower: search_and_safety with bpi at a 1-s limit
+// takes 3.2 CPU s where the release build takes 0.56) the overshoot is the sanitizer's cost of the
+// work before the first complete result, not the solver's: those runs assert that the process
+// stopped by itself and said so, within a generous guard. Worst measure over 20 repetitions under
+// ASan at load 8 (ResourceLimits.TimeLimitStopsPointAndControllerSolversOnAHugeModel's runs):
+// 4.9 s (incprune),
+// 4.3 (witness), 4.2 (nlp), 4.0 (enum), 3.9 (sarsop), 2.9 (bpi); the guard is 12 s, 2.4x the worst.
+constexpr double kSanitizedGuard = 12.0;
+constexpr bool kSanitized = ipomdpc::support::kSanitized;
+
+// Checks that a run stopped in time after its deadline (RunIpomdpc's `deadline`, or the moment
+// SIGINT was sent). On an idle machine that is its wall-clock time. On a loaded one (CTest runs
+// tests in parallel; CI's sanitizer stage ran at load 9 on 2 cores) a process waits for a core and
+// its wall-clock overshoot says little, so the overshoot is also measured by the process's own
+// progress, its CPU time (with its Ipopt child's), and the smallest measure counts:
 //  - CPU seconds used after the deadline (sampled from /proc at that moment): exact for SIGINT;
 //  - for a --time-limit, CPU seconds beyond the limit in all, i.e. the limit read off the
 //    process's CPU clock: a process starved before the deadline must still do its first
-//    complete result's work after it (search_and_safety with bpi: 0.2 CPU s at the 1-s deadline
-//    at load 7, 1.4 after), which on an idle machine happens before it.
+//    complete result's work after it, which on an idle machine happens before it.
 // On an idle machine all equal the wall-clock overshoot; none hides a real regression there, and
 // at any load an uninterruptible step of N CPU seconds past the deadline counts about N (Ipopt's
-// 30-s factorization on hallway, 8 nodes, counted about 30). A gross wall-clock bound (30 s past)
-// catches a process that hangs without using CPU. Sanitized builds get kSlowdown times the slack.
+// 30-s factorization on hallway, 8 nodes, counted about 30). A gross wall-clock bound (30 s past;
+// 120 s under the sanitizers) catches a process that hangs without using CPU. The figures are
+// printed (overshoot-figure lines) so that a CI log shows how close each run came.
 void ExpectStopsWithin(const RunResult& r, const std::string& what) {
   ASSERT_GE(r.deadline, 0) << what << ": RunIpomdpc was given no deadline (or sent no SIGINT)";
   const double wall_after = r.seconds - r.deadline;
   const double cpu_after = r.cpu_at_deadline >= 0 ? r.cpu_seconds - r.cpu_at_deadline : wall_after;
   double overshoot = std::min(wall_after, cpu_after);
   if (r.sigint_at < 0) overshoot = std::min(overshoot, r.cpu_seconds - r.deadline);
-  EXPECT_LE(overshoot, kOvershoot * kSlowdown)
+  std::fprintf(stderr, "overshoot-figure %s | wall_after %.3f cpu_after %.3f cpu %.3f measure %.3f\n",
+               what.c_str(), wall_after, cpu_after, r.cpu_seconds, overshoot);
+  EXPECT_LE(overshoot, kSanitized ? kSanitizedGuard : kOvershoot)
       << what << ": stopped " << r.seconds << " s after its start (deadline " << r.deadline << " s) with "
       << r.cpu_seconds << " s of CPU time, " << cpu_after << " of them after the deadline\n"
       << r.err;
-  EXPECT_LE(wall_after, 30.0) << what << ": a hang";
+  EXPECT_LE(wall_after, kSanitized ? 120.0 : 30.0) << what << ": a hang";
 }
 
 std::string ReadAll(const fs::path& p) { return ipomdpc::support::ReadFile(p); }
@@ -214,7 +234,9 @@ TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
                              dir, -1, 120, /*deadline=*/1.0);
     ExpectStopsWithin(r, "solve search_and_safety --solver " + solver + " --time-limit 1");
     EXPECT_EQ(r.code, 0) << r.err;
-    ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
+    const std::string json = ReadAll(dir / "out.json");
+    ExpectFiniteValueAtStart(json, r.err);
+    EXPECT_NE(json.find("\"timed_out\": true"), std::string::npos) << "the run must say it was cut";
   }
 }
 
