@@ -3,11 +3,15 @@
 // The whole pipeline (pipeline/pipeline.hpp): load -> solve -> certify -> emit, then the file
 // written (atomically, only if changed). With --check GOLDEN the output is compared with GOLDEN
 // instead (exact for tables, within a tolerance for value constants); -o is then optional.
+// --policy FILE compiles a saved policy (SARSOP .policy, pomdp-solve .alpha/.pg, ipomdpc JSON)
+// instead of solving; --save-policy FILE also writes the run's JSON graph, which --policy
+// compiles again to the same bytes.
 
 #include <fmt/format.h>
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/stop.hpp"
@@ -20,6 +24,7 @@
 #include "emit/golden_check.hpp"
 #include "emit/trace_emitter.hpp"
 #include "pipeline/pipeline.hpp"
+#include "policy/policy_file.hpp"
 
 namespace ipomdpc::driver {
 namespace {
@@ -32,6 +37,7 @@ struct CompileCommand {
   double check_abs = 1e-9, check_rel = 1e-6;
   std::string trace;
   std::string depfile;
+  std::string policy, save_policy;  // --policy FILE, --save-policy FILE
   emit::TraceOptions trace_opts;
 };
 
@@ -49,6 +55,7 @@ pipeline::Options OptionsOf(const CompileCommand& c) {
                                     : emit::Layout::kAuto;
   e.belief_scalar = c.scalar == "fixed" ? emit::BeliefScalar::kFixed : emit::BeliefScalar::kFloat;
   o.emit = e;
+  o.save_policy = !c.save_policy.empty();
   return o;
 }
 
@@ -65,9 +72,12 @@ int WriteOutputs(CompileCommand& c, const ir::Model& model, const pipeline::Resu
   }
   if (!c.output.empty())
     if (auto err = diag::WriteFileAtomically(c.output, result.text)) return ReportError(*err);
+  if (!c.save_policy.empty())
+    if (auto err = diag::WriteFileAtomically(c.save_policy, result.policy_json)) return ReportError(*err);
   if (!c.depfile.empty()) {
-    // Every file this run read (the model; the golden under --check), for the build tool.
+    // Every file this run read (the model, --policy; the golden under --check), for the build tool.
     std::vector<std::string> inputs{c.model.path};
+    if (!c.policy.empty()) inputs.push_back(c.policy);
     if (!c.check.empty()) inputs.push_back(c.check);
     const std::string& target = !c.output.empty() ? c.output : !c.trace.empty() ? c.trace : c.check;
     if (auto err = diag::WriteFileAtomically(c.depfile, emit::EmitDepfile(target, inputs))) return ReportError(*err);
@@ -89,8 +99,16 @@ int Run(CompileCommand& c) {
   int exit_code = kExitOk;
   auto model = LoadForCommand(c.model, &exit_code);
   if (!model) return exit_code;
+  pipeline::Options o = OptionsOf(c);
+  std::optional<policy::PolicyJson> from_file;
+  if (!c.policy.empty()) {
+    auto p = policy::ReadPolicyFile(c.policy, *model);
+    if (!p) return ReportError(p.error());
+    from_file = std::move(*p);
+    o.policy = &*from_file;
+  }
   core::StopControl::InstallSignalHandler();
-  auto result = pipeline::Run(*model, OptionsOf(c));
+  auto result = pipeline::Run(*model, o);
   if (!result) return ReportError(result.error());
   if (!result->notes.empty()) std::fputs(result->notes.c_str(), stderr);
   if (result->ended_after_dump) return kExitOk;
@@ -126,6 +144,12 @@ void AddCompileCommand(CLI::App& app) {
   cmd->add_option("--trace-episodes", c->trace_opts.episodes, "Trace: episodes")->capture_default_str();
   cmd->add_option("--trace-steps", c->trace_opts.steps, "Trace: steps per episode")->capture_default_str();
   cmd->add_option("--trace-seed", c->trace_opts.seed, "Trace: random seed")->capture_default_str();
+  cmd->add_option("--policy", c->policy,
+                  "Compile this policy instead of solving: SARSOP .policy, pomdp-solve .alpha or .pg, or an ipomdpc "
+                  ".json graph or vector set")->type_name("FILE");
+  cmd->add_option("--save-policy", c->save_policy,
+                  "Also write this run's policy graph as JSON (compile --policy FILE gives the same output again)")
+      ->type_name("FILE");
   AddModelFlags(cmd, c->model, "model", /*policy_dump=*/true);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }

@@ -12,6 +12,7 @@ add_library(ipomdpc_solve_point STATIC
   hsvi2.cpp
   sarsop.cpp
   point_solvers.cpp
+  improve.cpp
 )
 target_link_libraries(ipomdpc_solve_point PUBLIC ipomdpc_core PRIVATE fmt::fmt ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
@@ -20,6 +21,6 @@ if(IPOMDPC_BUILD_TESTS)
     LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_test_support)
 endif()
 if(IPOMDPC_BUILD_TESTS)
-  ipomdpc_add_test(solve_point_benchmarks_test SOURCES point_benchmarks_test.cpp
+  ipomdpc_add_test(solve_point_benchmarks_test SOURCES point_benchmarks_test.cpp improve_test.cpp
     LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_policy ipomdpc_test_support)
 endif()
