@@ -22,7 +22,9 @@ SolveResult Hand(core::PolicyGraph g, double value, double stochastic_value, con
   r.stats.lower = value;
   r.stats.seconds = stop.Elapsed();
   r.stats.interrupted = StopControl::Interrupted();
-  r.stats.timed_out = stop.TimedOut();
+  // A run both interrupted and past its deadline (the SIGINT came during an uninterruptible step
+  // that ended after the limit) was stopped by the user: one reason, as the point solvers give.
+  r.stats.timed_out = !r.stats.interrupted && stop.TimedOut();
   r.stats.lp_backend = name == "bpi" ? "clp" : "";
   r.stats.peak_vectors = g.num_nodes();
   r.stats.stochastic_value = stochastic_value;

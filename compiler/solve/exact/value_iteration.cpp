@@ -140,7 +140,7 @@ diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOp
     if (!horizon && st.converged) break;
   }
   st.interrupted = StopControl::Interrupted();
-  st.timed_out = !st.converged && stop.TimedOut();
+  st.timed_out = !st.converged && !st.interrupted && stop.TimedOut();
   st.seconds = stop.Elapsed();
   progress.Report(fmt::format("{}: {} after {} epochs, {} vectors, residual {:.3e}, {:.2f} s, {} LPs",
                               opts.solver, st.converged ? "converged" : "stopped", epoch, cur.size(),
