@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <climits>
+
+#include "ir/dbn_choice.hpp"
+
 namespace ipomdpc::driver {
 
 namespace {
@@ -52,6 +56,8 @@ std::string StructureText(const ir::Model& m) {
   factors("state", m.structure->state_factors);
   factors("observation", m.structure->observation_factors);
   for (const auto& n : m.structure->notes) out += "  " + n + "\n";
+  if (auto f = ir::SummarizeFactored(m))
+    for (const auto& line : f->Lines()) out += "  " + line + "\n";
   return out;
 }
 
@@ -81,6 +87,27 @@ nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash) 
     j["structure"] = {{"state_factors", factors(m.structure->state_factors)},
                       {"observation_factors", factors(m.structure->observation_factors)},
                       {"notes", m.structure->notes}};
+  }
+  if (auto f = ir::SummarizeFactored(m)) {
+    auto components = [](const std::vector<ir::FactoredSummary::Component>& cs) {
+      nlohmann::ordered_json a = nlohmann::ordered_json::array();
+      for (const auto& c : cs) a.push_back({{"name", c.name}, {"parents", c.parents}, {"reads_action", c.reads_action}});
+      return a;
+    };
+    nlohmann::ordered_json fj;
+    fj["transition"] = components(f->transition);
+    fj["observation"] = components(f->observation);
+    fj["cpt_bytes"] = {{"T", f->transition_cpt_bytes}, {"O", f->observation_cpt_bytes}};
+    fj["flat_bytes"] = {{"T", f->flat_t_bytes}, {"O", f->flat_o_bytes}};
+    fj["transition_product"] = {{"kernel", f->product.factored ? "factored" : "flat"},
+                                {"factored_ops", f->product.factored_ops},
+                                {"flat_ops", f->product.flat_ops},
+                                {"order", f->product_order}};
+    fj["successors_factored_from"] = f->successors_factored_from == INT64_MAX
+                                         ? nlohmann::ordered_json(nullptr)
+                                         : nlohmann::ordered_json(f->successors_factored_from);
+    fj["notes"] = f->notes;
+    j["factored"] = std::move(fj);
   }
   return j;
 }

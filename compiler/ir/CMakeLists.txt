@@ -1,4 +1,4 @@
-add_library(ipomdpc_ir STATIC model.cpp belief.cpp)
+add_library(ipomdpc_ir STATIC model.cpp belief.cpp dbn.cpp dbn_plan.cpp dbn_product.cpp dbn_belief.cpp dbn_choice.cpp dbn_fib.cpp)
 target_link_libraries(ipomdpc_ir PUBLIC ipomdpc_diag Eigen3::Eigen PRIVATE OpenSSL::Crypto ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(ir_test SOURCES model_test.cpp LIBS ipomdpc_ir)

@@ -52,47 +52,23 @@ double SparseBelief::L1(const SparseBelief& o) const {
   return d;
 }
 
-BeliefUpdater::BeliefUpdater(const Model& m) : m_(m) {
-  scratch_.assign(m.num_states(), 0.0);
-  mark_.assign(m.num_states(), 0);
+ObservationSplit::ObservationSplit(const Model& m) : m_(m) {
   bucket_.resize(m.num_observations());
   zmark_.assign(m.num_observations(), 0);
 }
 
-void BeliefUpdater::Predict(const SparseBelief& b, int a) const {
-  touched_.clear();
-  const auto& T = m_.T[a];
-  const auto* outer = T.outerIndexPtr();
-  const auto* inner = T.innerIndexPtr();
-  const auto* vals = T.valuePtr();
-  for (size_t k = 0; k < b.idx.size(); ++k) {
-    const int s = b.idx[k];
-    const double p = b.val[k];
-    for (int j = outer[s]; j < outer[s + 1]; ++j) {
-      const int s2 = inner[j];
-      if (!mark_[s2]) {
-        mark_[s2] = 1;
-        touched_.push_back(s2);
-      }
-      scratch_[s2] += p * vals[j];
-    }
-  }
-  std::sort(touched_.begin(), touched_.end());
-}
-
-void BeliefUpdater::Successors(const SparseBelief& b, int a, std::vector<Successor>* out,
-                               double min_probability) const {
+void ObservationSplit::Run(const std::vector<int32_t>& states, double* weight, char* mark, int a,
+                           std::vector<Successor>* out, double min_probability) const {
   out->clear();
-  Predict(b, a);
   const auto& O = m_.O[a];
   const auto* oo = O.outerIndexPtr();
   const auto* oi = O.innerIndexPtr();
   const auto* ov = O.valuePtr();
   ztouched_.clear();
-  for (int s2 : touched_) {
-    const double t = scratch_[s2];
-    scratch_[s2] = 0;
-    mark_[s2] = 0;
+  for (int s2 : states) {
+    const double t = weight[s2];
+    weight[s2] = 0;
+    mark[s2] = 0;
     if (t <= 0) continue;
     for (int j = oo[s2]; j < oo[s2 + 1]; ++j)
       if (ov[j] > 0) {
@@ -132,6 +108,52 @@ void BeliefUpdater::Successors(const SparseBelief& b, int a, std::vector<Success
   for (auto& s : *out) total += s.p;
   if (total > 0)
     for (auto& s : *out) s.p /= total;
+}
+
+BeliefUpdater::BeliefUpdater(const Model& m) : m_(m), split_(m) {
+  scratch_.assign(m.num_states(), 0.0);
+  mark_.assign(m.num_states(), 0);
+}
+
+void BeliefUpdater::Predict(const SparseBelief& b, int a) const {
+  touched_.clear();
+  const auto& T = m_.T[a];
+  const auto* outer = T.outerIndexPtr();
+  const auto* inner = T.innerIndexPtr();
+  const auto* vals = T.valuePtr();
+  for (size_t k = 0; k < b.idx.size(); ++k) {
+    const int s = b.idx[k];
+    const double p = b.val[k];
+    for (int j = outer[s]; j < outer[s + 1]; ++j) {
+      const int s2 = inner[j];
+      if (!mark_[s2]) {
+        mark_[s2] = 1;
+        touched_.push_back(s2);
+      }
+      scratch_[s2] += p * vals[j];
+    }
+  }
+  std::sort(touched_.begin(), touched_.end());
+}
+
+void BeliefUpdater::Successors(const SparseBelief& b, int a, std::vector<Successor>* out,
+                               double min_probability) const {
+  Predict(b, a);
+  split_.Run(touched_, scratch_.data(), mark_.data(), a, out, min_probability);
+}
+
+void BeliefUpdater::Predict(const SparseBelief& b, int a, SparseBelief* out) const {
+  Predict(b, a);
+  SparseBelief p;
+  for (int s2 : touched_) {
+    const double t = scratch_[s2];
+    scratch_[s2] = 0;
+    mark_[s2] = 0;
+    if (!(t > 0)) continue;
+    p.idx.push_back(s2);
+    p.val.push_back(t);
+  }
+  *out = std::move(p);
 }
 
 double BeliefUpdater::Update(const SparseBelief& b, int a, int z, SparseBelief* out) const {

@@ -44,6 +44,24 @@ struct Successor {
   SparseBelief b;
 };
 
+/// The second half of an update: a predicted belief split by observation, tau(b, a, z) for every
+/// z its states can emit (O[a] rows). Scratch of |Z| entries; not thread-safe.
+class ObservationSplit {
+ public:
+  explicit ObservationSplit(const Model& m);
+  /// The successors of the prediction weight[s'] at the sorted `states`, as
+  /// BeliefUpdater::Successors returns them. Sets weight[s'] and mark[s'] to 0 for every s' in
+  /// `states` (the caller's scratch is clean again).
+  void Run(const std::vector<int32_t>& states, double* weight, char* mark, int a, std::vector<Successor>* out,
+           double min_probability) const;
+
+ private:
+  const Model& m_;
+  mutable std::vector<std::vector<std::pair<int32_t, double>>> bucket_;  ///< per z, touched only
+  mutable std::vector<char> zmark_;
+  mutable std::vector<int32_t> ztouched_;
+};
+
 /// The update with its scratch buffers (|S| + |Z| entries, touched entries only are reset).
 /// Not thread-safe: one per thread.
 class BeliefUpdater {
@@ -57,6 +75,9 @@ class BeliefUpdater {
   /// tau(b, a, z) for one z into `out`; returns P(z | b, a) (0: `out` unchanged).
   double Update(const SparseBelief& b, int a, int z, SparseBelief* out) const;
 
+  /// The predicted belief sum_s b(s) T[a](s, .), sorted, zeros dropped.
+  void Predict(const SparseBelief& b, int a, SparseBelief* out) const;
+
  private:
   /// The predicted distribution sum_s b(s) T[a](s, .) into scratch_ at the sorted touched_.
   void Predict(const SparseBelief& b, int a) const;
@@ -65,9 +86,7 @@ class BeliefUpdater {
   mutable std::vector<double> scratch_;
   mutable std::vector<char> mark_;
   mutable std::vector<int32_t> touched_;
-  mutable std::vector<std::vector<std::pair<int32_t, double>>> bucket_;  ///< per z, touched only
-  mutable std::vector<char> zmark_;
-  mutable std::vector<int32_t> ztouched_;
+  ObservationSplit split_;
 };
 
 }  // namespace ipomdpc::ir

@@ -13,6 +13,7 @@
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t>;
 using Triplet = Eigen::Triplet<double, int32_t>;
 
 enum class Values { kReward, kCost };
+
+struct Dbn;  // ir/dbn.hpp
 
 /// A finite factor of a factored model (state or observation): a name and its value names.
 struct Factor {
@@ -53,6 +56,9 @@ struct Model {
   Eigen::MatrixXd R;            ///< |S| x |A|
   Eigen::VectorXd start;        ///< |S|
   std::optional<Structure> structure;
+  /// The factored T and O when the front end knows them (ir/dbn.hpp; .ipomdp lowering), else
+  /// null. Shared by copies; not part of ModelHash (it describes the same T and O).
+  std::shared_ptr<const Dbn> dbn;
 
   int num_states() const { return static_cast<int>(states.size()); }
   int num_actions() const { return static_cast<int>(actions.size()); }

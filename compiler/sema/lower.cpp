@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 
+#include "ir/dbn.hpp"
 #include "parse/ipomdp/parser.hpp"
 #include "sema/eval.hpp"
 #include "sema/size_limit.hpp"
@@ -54,7 +55,8 @@ struct Acc {
 
 class Lowerer {
  public:
-  Lowerer(const Program& p, diag::Sink& sink) : p_(p), sink_(sink) {
+  Lowerer(const Program& p, DbnReads reads, diag::Sink& sink)
+      : p_(p), sink_(sink), dbn_(p, std::move(reads), static_cast<int>(p.robot_actions.size())) {
     const int k = static_cast<int>(p_.comps.size());
     stride_.assign(k, 1);
     for (int c = k - 2; c >= 0; --c) stride_[c] = stride_[c + 1] * p_.comps[c + 1].size();
@@ -97,6 +99,7 @@ class Lowerer {
         Env env{idx.data(), nullptr, a};
         size_t row_begin = values.size();
         NextDistributions(env);
+        for (int c = 0; c < k; ++c) dbn_.RecordTransition(a, c, idx.data(), dists_[c]);
         AppendProduct(dists_, stride_, inner, values);
         if (values.size() > static_cast<size_t>(INT32_MAX))
           Fail(p_.model_loc, "action '" + p_.robot_actions[a] + "' has more than 2^31 transition nonzeros");
@@ -122,6 +125,7 @@ class Lowerer {
       m.O.push_back(BuildObservations(a));
     }
     FillStructure(m);
+    m.dbn = FinishDbn();
     Warn(m);
     return m;
   }
@@ -319,26 +323,50 @@ class Lowerer {
   }
 
   void NextDistributions(const Env& env) {
-    for (size_t c = 0; c < p_.comps.size(); ++c) {
-      const Component& comp = p_.comps[c];
-      auto& out = dists_[c];
-      if (comp.kind == Component::kModel || (comp.kind == Component::kFactor && !p_.transitions[c])) {
-        out.assign(1, {env.cur[c], 1.0});
-        continue;
-      }
-      Acc& acc = acc_[c];
-      acc.Reset(comp.size());
-      if (comp.kind == Component::kHumanAction) {
-        int m = p_.model_comp >= 0 ? env.cur[p_.model_comp] : 0;
-        std::string origin = "model '" + p_.model_names[m] + "' of '" + p_.human_name + "'";
-        Where w{Where::kTransition, &origin, &env};
-        EvalDist(p_.policies[m], env, comp, acc, w);
-      } else {
-        Where w{Where::kTransition, &p_.transition_origin[c].what, &env};
-        EvalDist(*p_.transitions[c], env, comp, acc, w);
-      }
-      acc.Take(out);
+    for (size_t c = 0; c < p_.comps.size(); ++c) NextDistribution(static_cast<int>(c), env);
+  }
+
+  // P(s'_c | s, a) into dists_[c].
+  void NextDistribution(int c, const Env& env) {
+    const Component& comp = p_.comps[c];
+    auto& out = dists_[c];
+    if (comp.kind == Component::kModel || (comp.kind == Component::kFactor && !p_.transitions[c])) {
+      out.assign(1, {env.cur[c], 1.0});
+      return;
     }
+    Acc& acc = acc_[c];
+    acc.Reset(comp.size());
+    if (comp.kind == Component::kHumanAction) {
+      int m = p_.model_comp >= 0 ? env.cur[p_.model_comp] : 0;
+      std::string origin = "model '" + p_.model_names[m] + "' of '" + p_.human_name + "'";
+      Where w{Where::kTransition, &origin, &env};
+      EvalDist(p_.policies[m], env, comp, acc, w);
+    } else {
+      Where w{Where::kTransition, &p_.transition_origin[c].what, &env};
+      EvalDist(*p_.transitions[c], env, comp, acc, w);
+    }
+    acc.Take(out);
+  }
+
+  // The DBN: components whose recorded parents were refuted are recorded again at every (s, a).
+  std::shared_ptr<const ir::Dbn> FinishDbn() {
+    const int S = num_states_, A = static_cast<int>(p_.robot_actions.size());
+    const std::vector<int> trans = dbn_.RefutedTransitions(), obs = dbn_.RefutedObservations();
+    std::vector<int> idx(p_.comps.size());
+    for (int a = 0; a < A && !(trans.empty() && obs.empty()); ++a)
+      for (int s = 0; s < S; ++s) {
+        Decode(s, idx.data());
+        Env env{idx.data(), nullptr, a};
+        for (int c : trans) {
+          NextDistribution(c, env);
+          dbn_.RecordTransition(a, c, idx.data(), dists_[c]);
+        }
+        for (int o : obs) {
+          ObservationDistribution(o, env);
+          dbn_.RecordObservation(a, o, idx.data(), obs_dists_[o]);
+        }
+      }
+    return dbn_.Finish();
   }
 
   // ---- Observations and start ---------------------------------------------------------------
@@ -361,6 +389,21 @@ class Lowerer {
     }
   }
 
+  // P(z_o | s', a) into obs_dists_[o]; env.cur is the state entered.
+  void ObservationDistribution(int o, const Env& env) {
+    const ObsComponent& oc = p_.observations[o];
+    if (!oc.noise) {
+      obs_dists_[o].assign(1, {env.cur[oc.of], 1.0});
+      return;
+    }
+    const Component& tc = p_.comps[oc.of];
+    obs_acc_[o].Reset(tc.size());
+    std::string origin = "observation '" + oc.name + "'";
+    Where w{Where::kObservation, &origin, &env};
+    EvalDist(*oc.noise, env, tc, obs_acc_[o], w);
+    obs_acc_[o].Take(obs_dists_[o]);
+  }
+
   ir::SparseMatrix BuildObservations(int a) {
     const int S = num_states_;
     std::vector<int32_t> outer(S + 1, 0), inner;
@@ -370,17 +413,8 @@ class Lowerer {
       Decode(s, idx.data());
       Env env{idx.data(), nullptr, a};
       for (size_t o = 0; o < p_.observations.size(); ++o) {
-        const ObsComponent& oc = p_.observations[o];
-        if (!oc.noise) {
-          obs_dists_[o].assign(1, {idx[oc.of], 1.0});
-          continue;
-        }
-        const Component& tc = p_.comps[oc.of];
-        obs_acc_[o].Reset(tc.size());
-        std::string origin = "observation '" + oc.name + "'";
-        Where w{Where::kObservation, &origin, &env};
-        EvalDist(*oc.noise, env, tc, obs_acc_[o], w);
-        obs_acc_[o].Take(obs_dists_[o]);
+        ObservationDistribution(static_cast<int>(o), env);
+        dbn_.RecordObservation(a, static_cast<int>(o), idx.data(), obs_dists_[o]);
       }
       AppendProduct(obs_dists_, obs_stride_, inner, values);
       outer[s + 1] = static_cast<int32_t>(values.size());
@@ -492,13 +526,18 @@ class Lowerer {
   std::vector<Acc> acc_, obs_acc_;
   std::vector<std::vector<std::pair<int, double>>> dists_, obs_dists_;
   std::vector<const std::string*> conds_;
+  DbnRecorder dbn_;
 };
 
 }  // namespace
 
 diag::Expected<ir::Model> LowerProgram(const Program& program, diag::Sink& sink) {
+  return LowerProgram(program, AnalyzeReads(program), sink);
+}
+
+diag::Expected<ir::Model> LowerProgram(const Program& program, DbnReads reads, diag::Sink& sink) {
   try {
-    return Lowerer(program, sink).Run();
+    return Lowerer(program, std::move(reads), sink).Run();
   } catch (Failure& f) {
     return std::move(f.d);
   }

@@ -15,6 +15,7 @@
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
 #include "parse/ipomdp/ast.hpp"
+#include "sema/dbn_builder.hpp"
 #include "sema/program.hpp"
 
 namespace ipomdpc::sema {
@@ -27,8 +28,11 @@ struct LowerOptions {
 /// Resolves and lowers a parsed file. Returns the first error; warnings go to `sink`.
 diag::Expected<ir::Model> Lower(const ast::File& file, const LowerOptions& opts, diag::Sink& sink);
 
-/// Lowers an already resolved program (the second half of Lower).
+/// Lowers an already resolved program (the second half of Lower). The model's `dbn` holds the
+/// per-component distributions, with the parents AnalyzeReads finds (sema/dbn_builder.hpp).
 diag::Expected<ir::Model> LowerProgram(const Program& program, diag::Sink& sink);
+/// The same with given parents (tests: parents that are too few must be refuted).
+diag::Expected<ir::Model> LowerProgram(const Program& program, DbnReads reads, diag::Sink& sink);
 
 /// Reads, parses and lowers a .ipomdp file.
 diag::Expected<ir::Model> LoadIpomdpFile(const std::string& path, const LowerOptions& opts, diag::Sink& sink);

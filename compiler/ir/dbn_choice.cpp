@@ -1,0 +1,133 @@
+#include "ir/dbn_choice.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cstdio>
+
+namespace ipomdpc::ir {
+
+namespace {
+
+std::string Bytes(int64_t b) {
+  char buf[32];
+  if (b < 1024)
+    std::snprintf(buf, sizeof buf, "%lld B", static_cast<long long>(b));
+  else if (b < 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f KiB", b / 1024.0);
+  else if (b < int64_t{1024} * 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f MiB", b / 1048576.0);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f GiB", b / 1073741824.0);
+  return buf;
+}
+
+int64_t SparseBytes(const std::vector<SparseMatrix>& ms) {
+  int64_t b = 0;
+  for (const auto& m : ms) b += m.nonZeros() * (8 + 4) + (m.outerSize() + 1) * 4;
+  return b;
+}
+
+std::string Name(const Model& m, bool observation, int i) {
+  if (m.structure) {
+    const auto& f = observation ? m.structure->observation_factors : m.structure->state_factors;
+    if (i < static_cast<int>(f.size())) return f[i].name;
+  }
+  return (observation ? "z" : "s") + std::to_string(i);
+}
+
+std::string Thousands(int64_t n) {
+  std::string s = std::to_string(n), out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (i && (s.size() - i) % 3 == 0) out += ',';
+    out += s[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+KernelChoice ChooseTransitionProduct(const Model& m, const DbnTransitionProduct& product) {
+  KernelChoice c;
+  for (int a = 0; a < m.num_actions(); ++a) {
+    c.flat_ops += m.T[a].nonZeros();
+    if (product.ok()) c.factored_ops += product.Ops(a);
+  }
+  c.factored = product.ok() && kProductOpCost * static_cast<double>(c.factored_ops) < static_cast<double>(c.flat_ops);
+  return c;
+}
+
+std::optional<FactoredSummary> SummarizeFactored(const Model& m) {
+  if (!m.dbn || !DbnFits(*m.dbn, m)) return std::nullopt;
+  const Dbn& d = *m.dbn;
+  FactoredSummary f;
+  auto components = [&](const std::vector<Cpt>& cpts, bool observation) {
+    std::vector<FactoredSummary::Component> out;
+    for (size_t i = 0; i < cpts.size(); ++i) {
+      FactoredSummary::Component c;
+      c.name = Name(m, observation, static_cast<int>(i)) + (observation ? "" : "'");
+      for (int32_t p : cpts[i].parents) c.parents.push_back(Name(m, false, p) + (observation ? "'" : ""));
+      c.reads_action = cpts[i].reads_action;
+      out.push_back(std::move(c));
+    }
+    return out;
+  };
+  f.transition = components(d.transition, false);
+  f.observation = components(d.observation, true);
+  for (const auto& c : d.transition) f.transition_cpt_bytes += c.MemoryBytes();
+  for (const auto& c : d.observation) f.observation_cpt_bytes += c.MemoryBytes();
+  f.flat_t_bytes = SparseBytes(m.T);
+  f.flat_o_bytes = SparseBytes(m.O);
+  DbnTransitionProduct product(d);
+  f.product_ok = product.ok();
+  f.product = ChooseTransitionProduct(m, product);
+  if (product.ok())
+    for (int c : product.order()) f.product_order.push_back(Name(m, false, c) + "'");
+  DbnBeliefUpdater upd(m);
+  f.belief_ok = upd.ok();
+  f.successors_factored_from = INT64_MAX;
+  if (upd.ok())
+    for (int a = 0; a < m.num_actions(); ++a)
+      f.successors_factored_from = std::min(f.successors_factored_from, upd.FactoredFrom(a));
+  f.notes = d.notes;
+  return f;
+}
+
+std::vector<std::string> FactoredSummary::Lines() const {
+  std::vector<std::string> out;
+  auto parents = [](const std::vector<Component>& cs) {
+    std::string s;
+    for (const auto& c : cs) {
+      std::string ps;
+      for (const auto& p : c.parents) ps += (ps.empty() ? "" : ", ") + p;
+      if (c.reads_action) ps += (ps.empty() ? "" : ", ") + std::string("action");
+      s += (s.empty() ? "" : "; ") + c.name + " <- " + (ps.empty() ? std::string("nothing") : ps);
+    }
+    return s;
+  };
+  out.push_back("factored transition: " + std::to_string(transition.size()) + " components, CPTs " +
+                Bytes(transition_cpt_bytes) + " (flat T " + Bytes(flat_t_bytes) + "); " + parents(transition));
+  out.push_back("factored observation: " + std::to_string(observation.size()) + " components, CPTs " +
+                Bytes(observation_cpt_bytes) + " (flat O " + Bytes(flat_o_bytes) + "); " + parents(observation));
+  if (product_ok) {
+    std::string order;
+    for (const auto& c : product_order) order += (order.empty() ? "" : ", ") + c;
+    out.push_back("T w by elimination (summing out " + order + "): " + Thousands(product.factored_ops) +
+                  " ops vs " + Thousands(product.flat_ops) + " flat over the actions -> " +
+                  (product.factored ? "factored" : "flat"));
+  } else {
+    out.push_back("T w by elimination: no order keeps its tables within 16 |S| entries -> flat");
+  }
+  if (belief_ok)
+    out.push_back(std::string("belief update: all successors ") +
+                  (successors_factored_from == INT64_MAX
+                       ? "flat at every support"
+                       : "factored from beliefs on about " + Thousands(successors_factored_from) +
+                             " states, flat below") +
+                  "; the update for one observation factored");
+  else
+    out.push_back("belief update: no order keeps its tables within 16 |S| entries -> flat");
+  for (const auto& n : notes) out.push_back("factored: " + n);
+  return out;
+}
+
+}  // namespace ipomdpc::ir
