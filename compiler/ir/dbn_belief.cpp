@@ -128,46 +128,87 @@ void DbnBeliefUpdater::Forward(const SparseBelief& b, int a, int z) const {
         acc_[0][x] += b.val[i];
       }
     }
+  // A stage is sparse (its entries listed in touched_, marked in mark_) until its entries fill a
+  // quarter of it; from then on dense (every entry of acc_ valid, no marks, no list), which saves
+  // the marks' branches and the final sort on beliefs spread over many states. Between calls
+  // both buffers and marks are all zero.
+  bool dense = false;
+  int64_t size = steps_.empty() ? S_ : steps_[0].in_size;
   for (const Step& st : steps_) {
     const Cpt& cpt = dbn_.transition[st.comp];
     const Cpt::Table& tb = cpt.table(a);
     const int32_t* off = st.offset[cpt.reads_action ? a : 0].data();
     const int32_t* ro = tb.offset.data();
     const double* prob = tb.prob.data();
+    const int32_t* row = st.row.data();
+    const int32_t* base = st.base.data();
     double* src = acc_[c].data();
     char* smark = mark_[c].data();
     double* dst = acc_[c ^ 1].data();
     char* dmark = mark_[c ^ 1].data();
+    std::vector<int32_t>& in = touched_[c];
     std::vector<int32_t>& out = touched_[c ^ 1];
     out.clear();
-    for (int32_t x : touched_[c]) {
-      const double w = src[x];
-      src[x] = 0;
-      smark[x] = 0;
-      if (w == 0) continue;
-      const int32_t r = st.row[x];
-      const int32_t nb = st.base[x];
-      for (int32_t e = ro[r]; e < ro[r + 1]; ++e) {
-        const int32_t y = nb + off[e];
-        const double v = w * prob[e];
-        if (!dmark[y]) {
-          dmark[y] = 1;
-          out.push_back(y);
-          dst[y] = v;
-        } else {
-          dst[y] += v;
+    if (!dense && static_cast<int64_t>(in.size()) * 4 >= size) {
+      for (int32_t x : in) smark[x] = 0;
+      in.clear();
+      dense = true;
+    }
+    if (dense) {
+      for (int64_t x = 0; x < size; ++x) {
+        const double w = src[x];
+        if (w == 0) continue;
+        src[x] = 0;
+        const int32_t r = row[x];
+        const double* pr = prob + ro[r];
+        const int32_t* of = off + ro[r];
+        double* d = dst + base[x];
+        for (int32_t e = 0, n = ro[r + 1] - ro[r]; e < n; ++e) d[of[e]] += w * pr[e];
+      }
+    } else {
+      for (int32_t x : in) {
+        const double w = src[x];
+        src[x] = 0;
+        smark[x] = 0;
+        if (w == 0) continue;
+        const int32_t r = row[x];
+        const int32_t nb = base[x];
+        for (int32_t e = ro[r]; e < ro[r + 1]; ++e) {
+          const int32_t y = nb + off[e];
+          const double v = w * prob[e];
+          if (!dmark[y]) {
+            dmark[y] = 1;
+            out.push_back(y);
+            dst[y] = v;
+          } else {
+            dst[y] += v;
+          }
         }
       }
+      in.clear();
     }
-    touched_[c].clear();
+    size = st.out_size;
     if (z >= 0)
-      for (const ObsApply& f : st.obs)
-        for (int32_t y : out) dst[y] *= ObservationFactor(f.obs, a, f.row[y], zd[f.obs]);
+      for (const ObsApply& f : st.obs) {
+        if (dense) {
+          for (int64_t y = 0; y < size; ++y)
+            if (dst[y] != 0) dst[y] *= ObservationFactor(f.obs, a, f.row[y], zd[f.obs]);
+        } else {
+          for (int32_t y : out) dst[y] *= ObservationFactor(f.obs, a, f.row[y], zd[f.obs]);
+        }
+      }
     c ^= 1;
+  }
+  if (dense) {  // list the entries (in increasing order) for the callers
+    std::vector<int32_t>& out = touched_[c];
+    const double* acc = acc_[c].data();
+    for (int64_t y = 0; y < size; ++y)
+      if (acc[y] != 0) out.push_back(static_cast<int32_t>(y));
+  } else {
+    std::sort(touched_[c].begin(), touched_[c].end());
   }
   if (scale != 1.0)
     for (int32_t y : touched_[c]) acc_[c][y] *= scale;
-  std::sort(touched_[c].begin(), touched_[c].end());
   final_ = c;
 }
 
