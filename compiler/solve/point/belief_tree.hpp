@@ -49,6 +49,11 @@ class SearchState {
   SawtoothUpperBound& upper() { return upper_; }
 
   void Expand(int n);
+  /// Brings the bounds cached at n's children up to date (the new vectors and points since their
+  /// last look), the children split over the workers: what a trial step and a backup at n read
+  /// next. Each child is refreshed by one worker with its own scratch, so the values do not
+  /// depend on the thread count.
+  void Refresh(int n);
   double Lower(int n) { return lower_.Value(nodes_[n].b, &nodes_[n].lcache); }
   double Upper(int n);
   /// Backs up both bounds at n (expanding it); refreshes q_lower / q_upper. With `descended`
@@ -66,6 +71,9 @@ class SearchState {
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
 
   const StopControl& stop() const { return stop_; }
+  /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
+  /// handle the vectors found so far (SolverOptions::finish_seconds).
+  bool OutOfTime();
   double precision() const { return precision_; }
   int64_t backups = 0;
   int64_t peak_vectors = 0;
@@ -82,9 +90,12 @@ class SearchState {
   std::deque<TreeNode> nodes_;
   std::unordered_map<uint64_t, std::vector<int>> index_;  // lookup only, never iterated
   std::vector<Successor> succ_scratch_;
+  std::vector<int> children_;
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
+  std::function<double(int64_t)> finish_seconds_;
+  bool finish_reserve_hit_ = false;
 };
 
 /// Fills `lower` with the blind-policy vectors and returns the sawtooth over FIB.
