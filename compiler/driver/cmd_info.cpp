@@ -40,6 +40,7 @@ void AddInfoCommand(CLI::App& app) {
       out += "Actions: " + NameList(model->actions) + "\n";
       out += "Observations: " + NameList(model->observations) + "\n";
       out += StructureText(*model);
+      out += KernelsText(*model);
       std::fputs(out.c_str(), stdout);
     }
     SetExitCode(kExitOk);

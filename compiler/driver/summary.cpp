@@ -43,6 +43,34 @@ std::string SummaryParagraph(const ir::Model& m, const std::string& hash) {
   return out;
 }
 
+namespace {
+bool BeliefPerCall(const ir::FactoredSummary& f) {
+  return f.belief_ok && f.large &&
+         (f.successors_factored_from != INT64_MAX || ir::GetKernelMode() == ir::KernelMode::kFactored);
+}
+const char* BeliefKernel(const ir::FactoredSummary& f) {
+  if (!BeliefPerCall(f)) return "flat";
+  return ir::GetKernelMode() == ir::KernelMode::kFactored ? "factored" : "per belief";
+}
+nlohmann::ordered_json KernelsJsonOf(const std::optional<ir::FactoredSummary>& f) {
+  if (!f) return {{"transition_product", "flat"}, {"fib_backup", "flat"}, {"belief_update", "flat"}};
+  return {{"transition_product", f->product.factored ? "factored" : "flat"},
+          {"fib_backup", f->fib.factored ? "factored" : "flat"},
+          {"belief_update", BeliefKernel(*f)}};
+}
+}  // namespace
+
+std::string KernelsText(const ir::Model& m) {
+  auto f = ir::SummarizeFactored(m);
+  if (!f) return "Kernels: flat (the model has no factored transition)\n";
+  return fmt::format("Kernels: T w {}, FIB backup {}, belief update {}\n", f->product.factored ? "factored" : "flat",
+                     f->fib.factored ? "factored" : "flat",
+                     std::string(BeliefKernel(*f)) == "per belief" ? "per belief (flat on small supports)"
+                                                                   : BeliefKernel(*f));
+}
+
+nlohmann::ordered_json KernelsJson(const ir::Model& m) { return KernelsJsonOf(ir::SummarizeFactored(m)); }
+
 std::string StructureText(const ir::Model& m) {
   if (!m.structure) return "";
   std::string out = "Structure:\n";
@@ -88,7 +116,8 @@ nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash) 
                       {"observation_factors", factors(m.structure->observation_factors)},
                       {"notes", m.structure->notes}};
   }
-  if (auto f = ir::SummarizeFactored(m)) {
+  const std::optional<ir::FactoredSummary> f = ir::SummarizeFactored(m);
+  if (f) {
     auto components = [](const std::vector<ir::FactoredSummary::Component>& cs) {
       nlohmann::ordered_json a = nlohmann::ordered_json::array();
       for (const auto& c : cs) a.push_back({{"name", c.name}, {"parents", c.parents}, {"reads_action", c.reads_action}});
@@ -103,12 +132,17 @@ nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash) 
                                 {"factored_ops", f->product.factored_ops},
                                 {"flat_ops", f->product.flat_ops},
                                 {"order", f->product_order}};
+    fj["fib_backup"] = {{"kernel", f->fib.factored ? "factored" : "flat"},
+                        {"factored_ops", f->fib.factored_ops},
+                        {"flat_ops", f->fib.flat_ops}};
+    fj["min_factored_nonzeros"] = ir::kMinFactoredNonzeros;
     fj["successors_factored_from"] = f->successors_factored_from == INT64_MAX
                                          ? nlohmann::ordered_json(nullptr)
                                          : nlohmann::ordered_json(f->successors_factored_from);
     fj["notes"] = f->notes;
     j["factored"] = std::move(fj);
   }
+  j["kernels"] = KernelsJsonOf(f);
   return j;
 }
 

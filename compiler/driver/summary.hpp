@@ -13,9 +13,16 @@ namespace ipomdpc::driver {
 std::string SummaryParagraph(const ir::Model& m, const std::string& hash);
 /// The factor structure (when present) as indented lines, else "".
 std::string StructureText(const ir::Model& m);
+/// Which kernels the point-based solvers and bounds run on the model (ir/dbn_choice.hpp): one
+/// line, "Kernels: T w factored, FIB backup factored, belief update per belief (...)", or all
+/// flat for a model without factors (a .POMDP file).
+std::string KernelsText(const ir::Model& m);
+/// The same as {transition_product, fib_backup, belief_update}: "flat", "factored", "per belief".
+nlohmann::ordered_json KernelsJson(const ir::Model& m);
 /// JSON keys: format, name, states, actions, observations, discount, values, horizon,
 /// nonzeros{T,O,R}, start_support, reward_min, reward_max, memory_bytes, model_hash,
-/// and structure{state_factors, observation_factors, notes} when present.
+/// structure{state_factors, observation_factors, notes} and factored{...} when present,
+/// kernels (KernelsJson).
 nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash);
 
 }  // namespace ipomdpc::driver

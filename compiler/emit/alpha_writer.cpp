@@ -88,6 +88,10 @@ nlohmann::ordered_json SolveSummaryJson(const solve::SolveResult& r, const ir::M
   }
   j["peak_vectors"] = st.peak_vectors;
   if (include_timing) j["seconds"] = st.seconds;
+  if (include_timing && !st.transition_kernel.empty())  // run facts, like the time
+    j["kernels"] = {{"transition_product", st.transition_kernel},
+                    {"fib_backup", st.fib_kernel},
+                    {"belief_updates", {{"flat", st.flat_belief_updates}, {"factored", st.factored_belief_updates}}}};
   return j;
 }
 

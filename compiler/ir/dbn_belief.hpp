@@ -57,9 +57,11 @@ class DbnBeliefUpdater {
   int64_t FactoredFrom(int a) const;
 
   /// Time of one factored operation (an outcome added to an entry) over one flat one (a nonzero
-  /// of T_a added into the prediction): 0.9 at one state, 1.5 to 3 from 60 states on, as the
-  /// stages outgrow the caches (search_and_safety at 1,920 and 19,200 states).
-  static constexpr double kFactoredOpCost = 2.5;
+  /// of T_a added into the prediction). With the stages turning dense once a quarter full:
+  /// 0.9-1.0 at 1 to 16 states, 0.3-0.8 from 64 to 3,000, 1.2 at every state
+  /// (search_and_safety_grown, 7,680 states; it was 1.5 to 3 from 60 states on with sparse
+  /// stages only); rounded up.
+  static constexpr double kFactoredOpCost = 1.0;
 
   const std::vector<int>& order() const { return order_; }
   int64_t MemoryBytes() const;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 namespace ipomdpc::ir {
 
@@ -46,14 +48,83 @@ std::string Thousands(int64_t n) {
 
 }  // namespace
 
+KernelMode GetKernelMode() {
+  static const KernelMode mode = [] {
+    const char* e = std::getenv("IPOMDPC_KERNELS");
+    if (e && std::strcmp(e, "flat") == 0) return KernelMode::kFlat;
+    if (e && std::strcmp(e, "factored") == 0) return KernelMode::kFactored;
+    return KernelMode::kAuto;
+  }();
+  return mode;
+}
+
+bool ConsiderFactored(const Model& m) {
+  const KernelMode mode = GetKernelMode();
+  if (mode == KernelMode::kFlat || !m.dbn || !DbnFits(*m.dbn, m)) return false;
+  return mode == KernelMode::kFactored || m.TransitionNonzeros() >= kMinFactoredNonzeros;
+}
+
+namespace {
+// The cost model's verdict, or "factored" whenever there is a plan under IPOMDPC_KERNELS=factored.
+bool Pick(const Model& m, bool ok, double factored_cost, double flat_cost) {
+  if (!ConsiderFactored(m) || !ok) return false;
+  return GetKernelMode() == KernelMode::kFactored || factored_cost < flat_cost;
+}
+}  // namespace
+
 KernelChoice ChooseTransitionProduct(const Model& m, const DbnTransitionProduct& product) {
   KernelChoice c;
   for (int a = 0; a < m.num_actions(); ++a) {
     c.flat_ops += m.T[a].nonZeros();
     if (product.ok()) c.factored_ops += product.Ops(a);
   }
-  c.factored = product.ok() && kProductOpCost * static_cast<double>(c.factored_ops) < static_cast<double>(c.flat_ops);
+  c.factored = Pick(m, product.ok(), kProductOpCost * static_cast<double>(c.factored_ops), static_cast<double>(c.flat_ops));
   return c;
+}
+
+KernelChoice ChooseFib(const Model& m, const DbnFibBackup& fib) {
+  KernelChoice c;
+  c.flat_ops = fib.FlatOps();
+  if (fib.ok()) c.factored_ops = fib.Ops();
+  c.factored = Pick(m, fib.ok(), kFibOpCost * static_cast<double>(c.factored_ops), static_cast<double>(c.flat_ops));
+  return c;
+}
+
+std::unique_ptr<DbnTransitionProduct> MakeTransitionProduct(const Model& m) {
+  if (!ConsiderFactored(m)) return nullptr;
+  auto p = std::make_unique<DbnTransitionProduct>(*m.dbn);
+  if (!ChooseTransitionProduct(m, *p).factored) return nullptr;
+  return p;
+}
+
+std::unique_ptr<DbnFibBackup> MakeFibBackup(const Model& m) {
+  if (!ConsiderFactored(m)) return nullptr;
+  auto f = std::make_unique<DbnFibBackup>(m);
+  if (!ChooseFib(m, *f).factored) return nullptr;
+  return f;
+}
+
+ChosenBeliefUpdater::ChosenBeliefUpdater(const Model& m) : flat_(m) {
+  if (!ConsiderFactored(m)) return;
+  factored_ = std::make_unique<DbnBeliefUpdater>(m);
+  if (!factored_->ok()) factored_.reset();
+  always_factored_ = GetKernelMode() == KernelMode::kFactored;
+}
+
+void ChosenBeliefUpdater::Successors(const SparseBelief& b, int a, std::vector<Successor>* out,
+                                     double min_probability) const {
+  if (factored_ && (always_factored_ || factored_->PreferFactored(b, a))) {
+    ++factored_calls_;
+    factored_->Successors(b, a, out, min_probability);
+  } else {
+    ++flat_calls_;
+    flat_.Successors(b, a, out, min_probability);
+  }
+}
+
+double ChosenBeliefUpdater::Update(const SparseBelief& b, int a, int z, SparseBelief* out) const {
+  if (factored_ && factored_->PreferFactoredUpdate()) return factored_->Update(b, a, z, out);
+  return flat_.Update(b, a, z, out);
 }
 
 std::optional<FactoredSummary> SummarizeFactored(const Model& m) {
@@ -82,10 +153,15 @@ std::optional<FactoredSummary> SummarizeFactored(const Model& m) {
   f.product = ChooseTransitionProduct(m, product);
   if (product.ok())
     for (int c : product.order()) f.product_order.push_back(Name(m, false, c) + "'");
+  DbnFibBackup fib(m);
+  f.fib_ok = fib.ok();
+  f.fib = ChooseFib(m, fib);
+  f.flat_t_nonzeros = m.TransitionNonzeros();
+  f.large = ConsiderFactored(m);
   DbnBeliefUpdater upd(m);
   f.belief_ok = upd.ok();
   f.successors_factored_from = INT64_MAX;
-  if (upd.ok())
+  if (upd.ok() && f.large)
     for (int a = 0; a < m.num_actions(); ++a)
       f.successors_factored_from = std::min(f.successors_factored_from, upd.FactoredFrom(a));
   f.notes = d.notes;
@@ -108,6 +184,14 @@ std::vector<std::string> FactoredSummary::Lines() const {
                 Bytes(transition_cpt_bytes) + " (flat T " + Bytes(flat_t_bytes) + "); " + parents(transition));
   out.push_back("factored observation: " + std::to_string(observation.size()) + " components, CPTs " +
                 Bytes(observation_cpt_bytes) + " (flat O " + Bytes(flat_o_bytes) + "); " + parents(observation));
+  const KernelMode mode = GetKernelMode();
+  if (mode == KernelMode::kFlat)
+    out.push_back("kernels: all flat (IPOMDPC_KERNELS=flat)");
+  else if (mode == KernelMode::kFactored)
+    out.push_back("kernels: factored wherever there is a plan (IPOMDPC_KERNELS=factored)");
+  else if (!large)
+    out.push_back("kernels: all flat (T has " + Thousands(flat_t_nonzeros) + " nonzeros, under the " +
+                  Thousands(kMinFactoredNonzeros) + " from which factored ones are considered)");
   if (product_ok) {
     std::string order;
     for (const auto& c : product_order) order += (order.empty() ? "" : ", ") + c;
@@ -117,15 +201,24 @@ std::vector<std::string> FactoredSummary::Lines() const {
   } else {
     out.push_back("T w by elimination: no order keeps its tables within 16 |S| entries -> flat");
   }
-  if (belief_ok)
+  if (fib_ok)
+    out.push_back("FIB backup (exactly observed components out of the max): " + Thousands(fib.factored_ops) +
+                  " ops vs " + Thousands(fib.flat_ops) + " flat -> " + (fib.factored ? "factored" : "flat"));
+  else
+    out.push_back("FIB backup: its groups would outgrow 16 |S| entries or the flat T -> flat");
+  if (!belief_ok)
+    out.push_back("belief update: no order keeps its tables within 16 |S| entries -> flat");
+  else if (!large)
+    out.push_back("belief update: flat");
+  else if (mode == KernelMode::kFactored)
+    out.push_back("belief update: factored at every support");
+  else
     out.push_back(std::string("belief update: all successors ") +
                   (successors_factored_from == INT64_MAX
                        ? "flat at every support"
                        : "factored from beliefs on about " + Thousands(successors_factored_from) +
-                             " states, flat below") +
+                             " states, flat below (chosen per belief)") +
                   "; the update for one observation factored");
-  else
-    out.push_back("belief update: no order keeps its tables within 16 |S| entries -> flat");
   for (const auto& n : notes) out.push_back("factored: " + n);
   return out;
 }

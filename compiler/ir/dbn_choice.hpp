@@ -1,19 +1,31 @@
 #pragma once
 // Which kernels to run factored on a model with a DBN (ir/dbn.hpp), from operation counts
 // calibrated by bench/structured/factored_kernels (docs/point-solvers.md, "Factored models"),
-// and the lines `ipomdpc info` prints about it.
+// and the lines `ipomdpc info` prints about it. The choice is made from the model alone (never
+// from a clock), so a run is the same bytes on every machine and for every thread count.
 //
-// T_a w: the elimination (ir/dbn_product.hpp) when kProductOpCost x its multiply-adds are
-// fewer than nnz(T_a), summed over the actions. Belief updates: per call (DbnBeliefUpdater::
-// PreferFactored), as the cost of both depends on the belief's support.
+// Models whose flat T holds fewer than kMinFactoredNonzeros nonzeros keep every kernel flat:
+// there a T_a w costs microseconds either way, and the flat kernels' results (the shipped
+// goldens) stay exactly what they were. Above it:
+// - T_a w (the point backups, the MDP, QMDP and blind bounds): the elimination
+//   (ir/dbn_product.hpp) when kProductOpCost x its multiply-adds are fewer than nnz(T_a),
+//   summed over the actions;
+// - the FIB backup (ir/dbn_fib.hpp) when kFibOpCost x its operations are fewer than the flat
+//   rows' (FibRows);
+// - belief updates: per call (DbnBeliefUpdater::PreferFactored), as the cost of both depends
+//   on the belief's support (ChosenBeliefUpdater).
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "ir/belief.hpp"
 #include "ir/dbn.hpp"
 #include "ir/dbn_belief.hpp"
+#include "ir/dbn_fib.hpp"
 #include "ir/dbn_product.hpp"
 
 namespace ipomdpc::ir {
@@ -21,6 +33,21 @@ namespace ipomdpc::ir {
 /// Time of one multiply-add of the elimination over one of the flat T_a w (search_and_safety:
 /// 1.2 to 1.3 at 1,920 and 19,200 states; rounded up).
 inline constexpr double kProductOpCost = 1.5;
+/// Time of one operation of the factored FIB backup over one of the flat rows (search_and_safety:
+/// 0.6 at 1,920 states; rounded up).
+inline constexpr double kFibOpCost = 1.0;
+/// Nonzeros of the flat T (over the actions) from which factored kernels are considered.
+inline constexpr int64_t kMinFactoredNonzeros = int64_t{1} << 17;
+
+/// How kernels are chosen: kAuto as above; env IPOMDPC_KERNELS=flat forces every kernel flat,
+/// =factored every kernel that has a plan factored (every belief update included, whatever its
+/// support), for measuring one against the other (bench/structured/flat_vs_factored.sh).
+enum class KernelMode { kAuto, kFlat, kFactored };
+KernelMode GetKernelMode();
+
+/// Whether m has a DBN that fits it and a T large enough for factored kernels to be considered
+/// (any size under IPOMDPC_KERNELS=factored, none under =flat).
+bool ConsiderFactored(const Model& m);
 
 struct KernelChoice {
   int64_t flat_ops = 0;      ///< summed over the actions
@@ -30,6 +57,36 @@ struct KernelChoice {
 
 /// T_a w by elimination against the flat product.
 KernelChoice ChooseTransitionProduct(const Model& m, const DbnTransitionProduct& product);
+/// The FIB backup over the DBN against the flat rows.
+KernelChoice ChooseFib(const Model& m, const DbnFibBackup& fib);
+
+/// The elimination product when ChooseTransitionProduct picks it, else null (flat).
+std::unique_ptr<DbnTransitionProduct> MakeTransitionProduct(const Model& m);
+/// The factored FIB backup when ChooseFib picks it, else null (flat).
+std::unique_ptr<DbnFibBackup> MakeFibBackup(const Model& m);
+
+/// The belief update of a model: ir::BeliefUpdater, and beside it DbnBeliefUpdater when
+/// ConsiderFactored(m); each call runs the one DbnBeliefUpdater::PreferFactored estimates faster
+/// at its belief (Update: the factored one). The results agree to rounding (1e-12) and depend on
+/// the belief only. Not thread-safe: one per thread.
+class ChosenBeliefUpdater {
+ public:
+  explicit ChosenBeliefUpdater(const Model& m);
+  /// As BeliefUpdater::Successors.
+  void Successors(const SparseBelief& b, int a, std::vector<Successor>* out, double min_probability = 0) const;
+  /// As BeliefUpdater::Update.
+  double Update(const SparseBelief& b, int a, int z, SparseBelief* out) const;
+  bool has_factored() const { return factored_ != nullptr; }
+  /// Successors calls run flat and factored so far.
+  int64_t flat_calls() const { return flat_calls_; }
+  int64_t factored_calls() const { return factored_calls_; }
+
+ private:
+  BeliefUpdater flat_;
+  std::unique_ptr<DbnBeliefUpdater> factored_;
+  bool always_factored_ = false;  ///< IPOMDPC_KERNELS=factored
+  mutable int64_t flat_calls_ = 0, factored_calls_ = 0;
+};
 
 /// The factored structure of a model and which kernels run factored, for `ipomdpc info`.
 struct FactoredSummary {
@@ -43,6 +100,10 @@ struct FactoredSummary {
   bool product_ok = false;
   std::vector<std::string> product_order;  ///< the next-state components in elimination order
   KernelChoice product;
+  bool fib_ok = false;
+  KernelChoice fib;
+  bool large = false;  ///< ConsiderFactored: T has at least kMinFactoredNonzeros nonzeros (or forced)
+  int64_t flat_t_nonzeros = 0;
   bool belief_ok = false;
   int64_t successors_factored_from = 0;  ///< least support where Successors runs factored; INT64_MAX: never
   std::vector<std::string> notes;        ///< Dbn::notes

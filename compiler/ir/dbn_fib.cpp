@@ -182,9 +182,15 @@ void DbnFibBackup::Apply(const std::vector<std::vector<int32_t>>& decisions, con
   Run(&decisions, alpha, next, nullptr, run);
 }
 
+void DbnFibBackup::Transition(const std::vector<std::vector<int32_t>>& decisions,
+                              const std::vector<Eigen::VectorXd>& alpha, std::vector<Eigen::VectorXd>* next,
+                              const RangeRunner& run) const {
+  Run(&decisions, alpha, next, nullptr, run, false);
+}
+
 void DbnFibBackup::Run(const std::vector<std::vector<int32_t>>* fixed, const std::vector<Eigen::VectorXd>& alpha,
                        std::vector<Eigen::VectorXd>* next, std::vector<std::vector<int32_t>>* decisions,
-                       const RangeRunner& run) const {
+                       const RangeRunner& run, bool affine) const {
   const int A = m_.num_actions();
   const int64_t S = m_.num_states();
   auto loop = [&](int64_t n, int64_t work, const std::function<void(int64_t, int64_t)>& fn) {
@@ -234,7 +240,10 @@ void DbnFibBackup::Run(const std::vector<std::vector<int32_t>>* fixed, const std
     product_->Multiply(a, h_.data(), out_.data(), run);
     Eigen::VectorXd& v = (*next)[a];
     v.resize(S);
-    for (int64_t s = 0; s < S; ++s) v[s] = m_.R(s, a) + gamma * out_[s];
+    if (affine)
+      for (int64_t s = 0; s < S; ++s) v[s] = m_.R(s, a) + gamma * out_[s];
+    else
+      for (int64_t s = 0; s < S; ++s) v[s] = out_[s];
   }
 }
 

@@ -45,6 +45,10 @@ class DbnFibBackup {
   /// iteration on the FIB's MDP): the backup with each max replaced by the decided a'.
   void Apply(const std::vector<std::vector<int32_t>>& decisions, const std::vector<Eigen::VectorXd>& alpha,
              std::vector<Eigen::VectorXd>* next, const RangeRunner& run = {}) const;
+  /// next[a] = M_pi alpha: Apply without R and gamma, the transition of the FIB's MDP over the
+  /// pairs (s, a) under the decisions (row sums: those of T_a O_a).
+  void Transition(const std::vector<std::vector<int32_t>>& decisions, const std::vector<Eigen::VectorXd>& alpha,
+                  std::vector<Eigen::VectorXd>* next, const RangeRunner& run = {}) const;
 
   /// Operations of one Backup, and of the flat one (sum_a sum_s sum_{s' in T_a(s, .)}
   /// |O_a(s', .)| x |A|, the multiply-adds of FibRows).
@@ -58,7 +62,7 @@ class DbnFibBackup {
   struct Terms;  // per action: the groups (y, z_P) and their terms (s', noisy z slot, probability)
   void Run(const std::vector<std::vector<int32_t>>* fixed, const std::vector<Eigen::VectorXd>& alpha,
            std::vector<Eigen::VectorXd>* next, std::vector<std::vector<int32_t>>* decisions,
-           const RangeRunner& run) const;
+           const RangeRunner& run, bool affine = true) const;
 
   const Model& m_;
   bool ok_ = false;

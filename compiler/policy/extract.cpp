@@ -6,6 +6,7 @@
 #include <deque>
 
 #include "ir/belief.hpp"
+#include "ir/dbn_choice.hpp"
 #include "policy/evaluate.hpp"
 #include "policy/minimize.hpp"
 #include "policy/visits.hpp"
@@ -99,7 +100,7 @@ PolicyGraph ByBeliefs(const ir::Model& m, const solve::ValueFunction& vf, int st
   };
   add(start_vec, ir::SparseBelief::FromDense(m.start));
   g.start = 0;
-  ir::BeliefUpdater updater(m);
+  ir::ChosenBeliefUpdater updater(m);  // as the point-based solvers: the same successor beliefs
   std::vector<ir::Successor> succ;
   while (!queue.empty()) {
     auto [node, b] = std::move(queue.front());

@@ -281,7 +281,7 @@ TEST(DbnKernels, EliminationProductAgreesWithTheFlatProductTo1e12) {
   }
 }
 
-TEST(DbnKernels, EliminationProductIsTheSameBytesForAnySplit) {
+TEST(DbnKernels, EliminationProductAndFibAreTheSameBytesForAnySplit) {
   ir::Model m = Load({"search_and_safety.ipomdp", {}});
   ir::DbnTransitionProduct prod(*m.dbn);
   const int S = m.num_states();
@@ -296,6 +296,26 @@ TEST(DbnKernels, EliminationProductIsTheSameBytesForAnySplit) {
     prod.Multiply(a, w.data(), x.data());
     prod.Multiply(a, w.data(), y.data(), uneven);
     EXPECT_EQ(0, std::memcmp(x.data(), y.data(), sizeof(double) * S)) << a;
+  }
+  // The FIB backup, its decisions and the transition under them, likewise.
+  ir::DbnFibBackup fib(m);
+  ASSERT_TRUE(fib.ok());
+  std::vector<Eigen::VectorXd> alpha(m.num_actions()), p, q;
+  for (int b = 0; b < m.num_actions(); ++b) alpha[b] = Eigen::VectorXd::LinSpaced(S, 10.0 * b, -5.0 + b);
+  std::vector<std::vector<int32_t>> dp, dq;
+  fib.Backup(alpha, &p, &dp);
+  fib.Backup(alpha, &q, &dq, uneven);
+  EXPECT_EQ(dp, dq);
+  for (int a = 0; a < m.num_actions(); ++a) EXPECT_EQ(0, std::memcmp(p[a].data(), q[a].data(), sizeof(double) * S));
+  fib.Transition(dp, alpha, &p);
+  fib.Transition(dp, alpha, &q, uneven);
+  for (int a = 0; a < m.num_actions(); ++a) {
+    EXPECT_EQ(0, std::memcmp(p[a].data(), q[a].data(), sizeof(double) * S));
+    // Backup = R + gamma Transition at its own decisions.
+    std::vector<Eigen::VectorXd> applied;
+    fib.Apply(dp, alpha, &applied);
+    const Eigen::VectorXd direct = m.R.col(a) + m.discount * p[a];
+    EXPECT_LE((direct - applied[a]).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, direct.cwiseAbs().maxCoeff()));
   }
 }
 

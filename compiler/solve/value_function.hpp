@@ -60,6 +60,11 @@ struct SolveStats {
   std::string lp_backend;              ///< "clp", "exact", or empty
   double prune_tolerance = 0.0;
   int64_t peak_vectors = 0;
+  /// Point-based solvers: how T_a w and the FIB backup ran ("flat" or "factored", ir/dbn_choice.hpp;
+  /// empty for the other solvers), and how many belief updates (every successor of a belief and
+  /// action) ran on each kernel.
+  std::string transition_kernel, fib_kernel;
+  int64_t flat_belief_updates = 0, factored_belief_updates = 0;
 };
 
 struct SolveResult {

@@ -16,6 +16,16 @@ PointModel::PointModel(const ir::Model& m, int threads)
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
   slot_.assign(Z_, -1);
   w_.resize(S_);
+  product_ = ir::MakeTransitionProduct(m);
+  t_mass_.assign(A_, 1.0);
+  for (int a = 0; a < A_; ++a) {
+    const auto& T = m.T[a];
+    for (int s = 0; s < S_; ++s) {
+      double r = 0;
+      for (int j = T.outerIndexPtr()[s]; j < T.outerIndexPtr()[s + 1]; ++j) r += T.valuePtr()[j];
+      t_mass_[a] = std::max(t_mass_[a], r);
+    }
+  }
 }
 
 PointModel::~PointModel() = default;
@@ -44,9 +54,36 @@ void PointModel::RunTasks(int n, int64_t work, const std::function<void(int, int
   pool_->Run(n, fn);
 }
 
+ir::RangeRunner PointModel::Runner() const {
+  return [this](int64_t n, int64_t work, const std::function<void(int64_t, int64_t)>& fn) {
+    ForRows(static_cast<int>(n), work, [&](int begin, int end, int) { fn(begin, end); });
+  };
+}
+
+const ir::DbnFibBackup* PointModel::fib() const {
+  if (!fib_chosen_) {
+    fib_ = ir::MakeFibBackup(m_);
+    fib_chosen_ = true;
+  }
+  return fib_.get();
+}
+
+void PointModel::ReportKernels(SolveStats* st) const {
+  st->transition_kernel = product_ ? "factored" : "flat";
+  st->fib_kernel = fib() ? "factored" : "flat";
+  st->flat_belief_updates = updater_.flat_calls();
+  st->factored_belief_updates = updater_.factored_calls();
+}
+
 void PointModel::MultiplyT(int a, const Eigen::VectorXd& v, Eigen::VectorXd* out) const {
-  const auto& T = m_.T[a];
   out->resize(S_);
+  if (product_) {
+    // Each entry of every stage computed by the same code whatever the split: the same bytes
+    // for any number of workers.
+    product_->Multiply(a, v.data(), out->data(), Runner());
+    return;
+  }
+  const auto& T = m_.T[a];
   const auto* outer = T.outerIndexPtr();
   const auto* inner = T.innerIndexPtr();
   const auto* vals = T.valuePtr();
@@ -57,6 +94,31 @@ void PointModel::MultiplyT(int a, const Eigen::VectorXd& v, Eigen::VectorXd* out
     for (int s = begin; s < end; ++s) {
       double acc = 0;
       for (int j = outer[s]; j < outer[s + 1]; ++j) acc += vals[j] * x[inner[j]];
+      y[s] = acc;
+    }
+  });
+}
+
+void PointModel::MultiplyPolicy(const std::vector<int>& pi, const Eigen::VectorXd& v, Eigen::VectorXd* out) const {
+  out->resize(S_);
+  double* y = out->data();
+  if (product_) {
+    policy_scratch_.resize(A_);
+    std::vector<char> used(A_, 0);
+    for (int a : pi) used[a] = 1;
+    for (int a = 0; a < A_; ++a)
+      if (used[a]) MultiplyT(a, v, &policy_scratch_[a]);
+    for (int s = 0; s < S_; ++s) y[s] = policy_scratch_[pi[s]][s];
+    return;
+  }
+  const double* x = v.data();
+  int64_t work = 0;
+  for (int a = 0; a < A_; ++a) work += m_.T[a].nonZeros() / A_;
+  ForRows(S_, work, [&](int begin, int end, int) {
+    for (int s = begin; s < end; ++s) {
+      const auto& T = m_.T[pi[s]];
+      double acc = 0;
+      for (int j = T.outerIndexPtr()[s]; j < T.outerIndexPtr()[s + 1]; ++j) acc += T.valuePtr()[j] * x[T.innerIndexPtr()[j]];
       y[s] = acc;
     }
   });

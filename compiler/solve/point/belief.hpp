@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "ir/belief.hpp"
+#include "ir/dbn_choice.hpp"
 #include "ir/model.hpp"
+#include "solve/value_function.hpp"
 #include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::point {
@@ -35,6 +37,11 @@ struct ObservationChoice {
 
 /// The model as the point-based solvers use it. Not thread-safe (scratch buffers); its own
 /// parallel loops (ForRows) use per-worker scratch.
+///
+/// On a large model with a DBN (ir/dbn_choice.hpp) T_a w runs by elimination over the CPTs and
+/// each belief update takes the flat or the factored kernel, whichever is estimated faster at
+/// its belief; both agree with the flat kernels to rounding, and the choice depends on the model
+/// and the belief only (never on a clock or the thread count).
 class PointModel {
  public:
   /// `threads`: workers for the dense kernels (T_a w, the bound sweeps) of large models; the
@@ -60,8 +67,24 @@ class PointModel {
   Eigen::VectorXd BackupVector(int a, const Eigen::VectorXd& fallback,
                                const std::vector<ObservationChoice>& chosen) const;
 
-  /// out = T_a * v, rows split over the workers when T_a is large.
+  /// out = T_a * v, rows split over the workers when T_a is large (by elimination when
+  /// factored_product()).
   void MultiplyT(int a, const Eigen::VectorXd& v, Eigen::VectorXd* out) const;
+  /// Whether MultiplyT runs by elimination over the model's DBN.
+  bool factored_product() const { return product_ != nullptr; }
+  /// out(s) = (T_pi(s) v)(s) for a policy pi (one action per state): with factored_product(),
+  /// one elimination per action the policy takes; else the rows of the flat T.
+  void MultiplyPolicy(const std::vector<int>& pi, const Eigen::VectorXd& v, Eigen::VectorXd* out) const;
+  /// Largest row sum of T_a, at least 1 (the mass the iterative solves certify with).
+  double TransitionMass(int a) const { return t_mass_[a]; }
+  /// The belief update (flat, or flat and factored chosen per belief).
+  const ir::ChosenBeliefUpdater& updater() const { return updater_; }
+  /// The factored FIB backup when ir::MakeFibBackup picks it (made on first use), else null.
+  const ir::DbnFibBackup* fib() const;
+  /// Runs fn over [0, n) as ForRows does (for the factored kernels' loops).
+  ir::RangeRunner Runner() const;
+  /// Fills the kernel fields of `st` (which kernels ran, belief updates per kernel).
+  void ReportKernels(SolveStats* st) const;
 
   /// Runs fn(begin, end, worker) over consecutive ranges of [0, n) that together cover it, on
   /// the workers when `work` (an estimate of the loop's operations) makes that worth a wake-up.
@@ -84,7 +107,12 @@ class PointModel {
   std::vector<Eigen::VectorXd> r_;
   double r_min_ = 0, r_max_ = 0;
   std::unique_ptr<WorkerPool> pool_;
-  ir::BeliefUpdater updater_;
+  ir::ChosenBeliefUpdater updater_;
+  std::unique_ptr<ir::DbnTransitionProduct> product_;  ///< null: T_a w flat
+  std::vector<double> t_mass_;
+  mutable std::vector<Eigen::VectorXd> policy_scratch_;
+  mutable std::unique_ptr<ir::DbnFibBackup> fib_;
+  mutable bool fib_chosen_ = false;
   mutable std::vector<int32_t> slot_;  ///< per z: index into a backup's `chosen`, or -1
   mutable Eigen::VectorXd w_;
 };

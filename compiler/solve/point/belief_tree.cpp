@@ -154,6 +154,7 @@ SolveResult SearchState::Finish(const std::string& solver, int iterations, bool 
   res.stats.seconds = stop_.Elapsed();
   res.stats.lower = Lower(root());
   res.stats.upper = Upper(root());
+  pm_.ReportKernels(&res.stats);
   res.stats.interrupted = StopControl::Interrupted();
   res.stats.timed_out = !converged && !res.stats.interrupted && (stop_.TimedOut() || finish_reserve_hit_);
   res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));

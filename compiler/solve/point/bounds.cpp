@@ -4,7 +4,9 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 
+#include "ir/dbn_choice.hpp"
 #include "solve/discounted_solve.hpp"
 
 namespace ipomdpc::solve::point {
@@ -114,11 +116,16 @@ Eigen::VectorXd MdpValues(const PointModel& pm, const BoundOptions& opts, const 
                                      : (next - v).cwiseAbs().maxCoeff() <= opts.tolerance;
     if (converged || greedy == pi || (stop && stop->ShouldStop())) break;
     pi = greedy;
-    v = SolveDiscounted(PolicyTransitions(pm, pi), [&] {
-          Eigen::VectorXd r(S);
-          for (int s = 0; s < S; ++s) r[s] = pm.RewardVector(pi[s])[s];
-          return r;
-        }(), g, next, so).x;
+    Eigen::VectorXd r(S);
+    for (int s = 0; s < S; ++s) r[s] = pm.RewardVector(pi[s])[s];
+    if (pm.factored_product()) {  // T_pi applied by elimination, never formed
+      double mass = 1;
+      for (int a = 0; a < A; ++a) mass = std::max(mass, pm.TransitionMass(a));
+      v = SolveDiscounted([&](const Eigen::VectorXd& x, Eigen::VectorXd* out) { pm.MultiplyPolicy(pi, x, out); },
+                          mass, r, g, next, so).x;
+    } else {
+      v = SolveDiscounted(PolicyTransitions(pm, pi), r, g, next, so).x;
+    }
   }
   return cert;
 }
@@ -326,20 +333,53 @@ ActionVectors FibVectors(const PointModel& pm, const BoundOptions& opts, const S
   // those certified, never above the start. A few iterations replace the hundreds of value-
   // iteration sweeps that gamma = 0.95 needs. When M_pi would not fit (over kMaxMatrixEntries),
   // the sweeps are plain value iteration instead.
+  //
+  // On a large model with a DBN the backup and the evaluation's products run over the CPTs
+  // (ir/dbn_fib.hpp, chosen by ir::MakeFibBackup): the decisions are one a' per (a, z, y) group
+  // and M_pi is applied, never formed.
   constexpr int64_t kMaxMatrixEntries = int64_t{1} << 26;  // 0.8 GB
-  const bool policy_iteration = FibMatrixEntries(pm) <= kMaxMatrixEntries;
-  std::vector<FibScratch> scratch = MakeFibScratch(pm, policy_iteration);
+  const ir::DbnFibBackup* factored = pm.fib();
+  const bool policy_iteration = factored || FibMatrixEntries(pm) <= kMaxMatrixEntries;
+  std::vector<FibScratch> scratch = factored ? std::vector<FibScratch>() : MakeFibScratch(pm, policy_iteration);
   std::vector<Eigen::VectorXd> alpha = out.vectors, next;
   RowSparse M, previous;
+  std::vector<std::vector<int32_t>> decisions, previous_decisions;
   Eigen::VectorXd R(static_cast<Eigen::Index>(A) * S), x;
   for (int a = 0; a < A; ++a) R.segment(static_cast<Eigen::Index>(a) * S, S) = pm.RewardVector(a);
   DiscountedSolveOptions so;
   so.tolerance = 0.25 * opts.tolerance * contraction;
   so.stop = stop;
+  const ir::RangeRunner run = pm.Runner();
+  // One backup H alpha into next, with the decisions (or M_pi) kept; false when cut.
+  auto backup = [&]() {
+    if (!factored) return FibBackup(pm, alpha, scratch, &next, policy_iteration ? &M : nullptr, stop);
+    factored->Backup(alpha, &next, &decisions, run);
+    return true;
+  };
+  // The decisions are those of the last evaluation.
+  auto stable = [&]() {
+    if (factored) return !previous_decisions.empty() && decisions == previous_decisions;
+    return M.nonZeros() == previous.nonZeros() && M.nonZeros() > 0 &&
+           std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), previous.innerIndexPtr()) &&
+           std::equal(M.valuePtr(), M.valuePtr() + M.nonZeros(), previous.valuePtr());
+  };
+  // Solves alpha = R + gamma M_pi alpha from x for the decisions of the last backup.
+  auto evaluate = [&]() {
+    if (!factored) return SolveDiscounted(M, R, g, x, so);
+    std::vector<Eigen::VectorXd> in(A), res;
+    return SolveDiscounted(
+        [&](const Eigen::VectorXd& y, Eigen::VectorXd* o) {
+          for (int a = 0; a < A; ++a) in[a] = y.segment(static_cast<Eigen::Index>(a) * S, S);
+          factored->Transition(decisions, in, &res, run);
+          o->resize(y.size());
+          for (int a = 0; a < A; ++a) o->segment(static_cast<Eigen::Index>(a) * S, S) = res[a];
+        },
+        MaxMass(pm), R, g, x, so);
+  };
   bool alpha_is_bound = true;  // alpha itself bounds the FIB from above (so H alpha does too)
   for (int it = 0; it < opts.max_iterations; ++it) {
     if (stop && stop->ShouldStop()) break;
-    if (!FibBackup(pm, alpha, scratch, &next, policy_iteration ? &M : nullptr, stop)) break;
+    if (!backup()) break;
     double excess = 0, res = 0;
     for (int a = 0; a < A; ++a) {
       excess = std::max(excess, (next[a] - alpha[a]).maxCoeff());
@@ -359,18 +399,16 @@ ActionVectors FibVectors(const PointModel& pm, const BoundOptions& opts, const S
     }
     // The same decisions as the last evaluation's: policy iteration has converged (up to the
     // solve's rounding, which the certified shift above already covers).
-    const bool stable = M.nonZeros() == previous.nonZeros() && M.nonZeros() > 0 &&
-                        std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), previous.innerIndexPtr()) &&
-                        std::equal(M.valuePtr(), M.valuePtr() + M.nonZeros(), previous.valuePtr());
-    if (stable) break;
+    if (stable()) break;
     x.resize(R.size());
     for (int a = 0; a < A; ++a) x.segment(static_cast<Eigen::Index>(a) * S, S) = next[a];
-    DiscountedSolution sol = SolveDiscounted(M, R, g, x, so);
+    DiscountedSolution sol = evaluate();
     if (sol.stopped && !sol.converged) break;
     for (int a = 0; a < A; ++a) alpha[a] = sol.x.segment(static_cast<Eigen::Index>(a) * S, S);
     alpha_is_bound = false;
     previous = std::move(M);
     M = RowSparse();
+    previous_decisions = decisions;
   }
   return out;
 }
@@ -388,8 +426,11 @@ ActionVectors BlindPolicyVectors(const PointModel& pm, const BoundOptions& opts,
   double res_all = 0;
   int64_t it_all = 0;
   for (int a = 0; a < A; ++a) {
-    RowSparse T = pm.T(a);
-    DiscountedSolution sol = SolveDiscounted(T, pm.RewardVector(a), g, {}, so);
+    DiscountedSolution sol =
+        pm.factored_product()
+            ? SolveDiscounted([&](const Eigen::VectorXd& x, Eigen::VectorXd* out) { pm.MultiplyT(a, x, out); },
+                              pm.TransitionMass(a), pm.RewardVector(a), g, {}, so)
+            : SolveDiscounted(RowSparse(pm.T(a)), pm.RewardVector(a), g, {}, so);
     Eigen::VectorXd v = (sol.x.array() - sol.bound).matrix();
     v = v.cwiseMax(Eigen::VectorXd::Constant(v.size(), LowerConstant(pm)));
     res_all = std::max(res_all, sol.bound);

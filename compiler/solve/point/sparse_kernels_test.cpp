@@ -6,6 +6,8 @@
 // at b takes, per observation, the stored vector best at tau(b, a, z) (the one best at b where
 // P(z | b, a) = 0) and returns R_a + gamma T_a sum_z O_a(., z) .* alpha_z for the best action;
 // the FIB is iterated as in Hauskrecht (2000) from R_max / (1 - gamma) until it settles.
+// On the large models with a DBN (the factored kernels of ir/dbn_choice.hpp) the bounds and
+// products also equal the flat kernels' on the same model without its DBN.
 
 #include <gtest/gtest.h>
 
@@ -18,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/dbn.hpp"
 #include "parse/cassandra/parser.hpp"
 #include "sema/lower.hpp"
 #include "solve/point/alpha_set.hpp"
@@ -289,6 +292,99 @@ TEST(Threads, OneAndTwoWorkersGiveTheSameBytes) {
       EXPECT_EQ(v1.successor, v2.successor);
       EXPECT_EQ(0, std::memcmp(v1.values.data(), v2.values.data(), sizeof(double) * m.num_states()));
     }
+  }
+}
+
+// Grown members of search_and_safety: 3,840 states (levels 10, 6 distance bins), and 10,240
+// (levels 20, 8 bins), large enough for the factored kernels' loops to be split over two workers.
+ir::Model LoadGrown(const char* levels, const char* bins) {
+  diag::Sink sink;
+  sema::LowerOptions opts;
+  opts.defines = {{"levels", levels}, {"distance_bins", bins}};
+  auto r = sema::LoadIpomdpFile(std::string(IPOMDPC_SOURCE_DIR) + "/bench/structured/search_and_safety_grown.ipomdp",
+                                opts, sink);
+  EXPECT_TRUE(r.ok());
+  return r.ok() ? std::move(*r) : ir::Model{};
+}
+
+// The same model without its DBN: every kernel flat.
+ir::Model Flat(const ir::Model& m) {
+  ir::Model f = m;
+  f.dbn = nullptr;
+  return f;
+}
+
+void ExpectClose(const std::vector<Eigen::VectorXd>& x, const std::vector<Eigen::VectorXd>& y, double tol) {
+  ASSERT_EQ(x.size(), y.size());
+  for (size_t a = 0; a < x.size(); ++a) EXPECT_LE((x[a] - y[a]).cwiseAbs().maxCoeff(), tol) << "action " << a;
+}
+
+// The factored products, bound iterations and belief updates against the flat ones.
+TEST(Factored, BoundsAndKernelsEqualTheFlatOnes) {
+  std::vector<std::pair<std::string, const ir::Model*>> cases;
+  for (const auto& [name, m] : Models())
+    if (name == "search_and_safety.ipomdp") cases.push_back({name, &m});
+  const ir::Model grown = LoadGrown("10", "6");
+  cases.push_back({"search_and_safety_grown -D levels=10 -D distance_bins=6", &grown});
+  ASSERT_EQ(cases.size(), 2u);
+  for (const auto& [name, mp] : cases) {
+    SCOPED_TRACE(name);
+    const ir::Model& m = *mp;
+    const ir::Model flat_model = Flat(m);
+    PointModel fact(m), flat(flat_model);
+    ASSERT_TRUE(fact.factored_product());
+    ASSERT_FALSE(flat.factored_product());
+    ASSERT_TRUE(fact.updater().has_factored());
+    const double tol = 1e-9 * Scale(m);
+    Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(m.num_states(), -3.0, 7.0), x, y;
+    for (int a = 0; a < m.num_actions(); ++a) {
+      fact.MultiplyT(a, w, &x);
+      flat.MultiplyT(a, w, &y);
+      EXPECT_LE((x - y).cwiseAbs().maxCoeff(), 1e-12 * 7.0) << "T w, action " << a;
+    }
+    std::vector<int> pi(m.num_states());
+    for (int s = 0; s < m.num_states(); ++s) pi[s] = (s * 7) % m.num_actions();
+    fact.MultiplyPolicy(pi, w, &x);
+    flat.MultiplyPolicy(pi, w, &y);
+    EXPECT_LE((x - y).cwiseAbs().maxCoeff(), 1e-12 * 7.0) << "T_pi w";
+    const Eigen::VectorXd mdp_f = MdpValues(fact), mdp = MdpValues(flat);
+    EXPECT_LE((mdp_f - mdp).cwiseAbs().maxCoeff(), tol) << "MDP";
+    ExpectClose(FibVectors(fact).vectors, FibVectors(flat).vectors, tol);
+    ExpectClose(BlindPolicyVectors(fact).vectors, BlindPolicyVectors(flat).vectors, tol);
+    // Belief updates, chosen per belief (flat on the small supports reached from b0, factored
+    // on a spread belief), as the flat ones.
+    std::vector<SparseBelief> beliefs = SomeBeliefs(flat, m, 8);
+    beliefs.push_back(SparseBelief::FromDense(Eigen::VectorXd::Constant(m.num_states(), 1.0 / m.num_states())));
+    std::vector<Successor> fs, gs;
+    for (const SparseBelief& b : beliefs)
+      for (int a = 0; a < m.num_actions(); ++a) {
+        fact.Successors(b, a, &fs);
+        flat.Successors(b, a, &gs);
+        ASSERT_EQ(fs.size(), gs.size());
+        for (size_t i = 0; i < fs.size(); ++i) {
+          ASSERT_EQ(fs[i].z, gs[i].z);
+          ASSERT_NEAR(fs[i].p, gs[i].p, 1e-12);
+          ASSERT_EQ(fs[i].b.idx, gs[i].b.idx);
+          for (size_t k = 0; k < fs[i].b.val.size(); ++k) ASSERT_NEAR(fs[i].b.val[k], gs[i].b.val[k], 1e-12);
+        }
+      }
+    EXPECT_GT(fact.updater().factored_calls(), 0);
+    EXPECT_GT(fact.updater().flat_calls(), 0);
+  }
+}
+
+// The factored kernels split over two workers: the same bytes as one.
+TEST(Factored, OneAndTwoWorkersGiveTheSameBytes) {
+  const ir::Model m = LoadGrown("20", "8");
+  PointModel one(m, 1), two(m, 2);
+  ASSERT_TRUE(two.factored_product());
+  const Eigen::VectorXd v1 = MdpValues(one), v2 = MdpValues(two);
+  EXPECT_EQ(0, std::memcmp(v1.data(), v2.data(), sizeof(double) * m.num_states()));
+  ActionVectors f1 = FibVectors(one), f2 = FibVectors(two);
+  ActionVectors b1 = BlindPolicyVectors(one), b2 = BlindPolicyVectors(two);
+  for (int a = 0; a < m.num_actions(); ++a) {
+    EXPECT_EQ(0, std::memcmp(f1.vectors[a].data(), f2.vectors[a].data(), sizeof(double) * m.num_states()));
+    EXPECT_EQ(0, std::memcmp(b1.vectors[a].data(), b2.vectors[a].data(), sizeof(double) * m.num_states()));
   }
 }
 
