@@ -27,16 +27,42 @@ bool AlphaSet::Add(Alpha a) {
   for (const auto& old : alphas_)
     if (Dominates(old.v, a.v)) return false;
   const size_t before = alphas_.size();
-  auto dominated = std::stable_partition(alphas_.begin(), alphas_.end(),
-                                         [&](const Alpha& old) { return !Dominates(a.v, old.v); });
-  for (auto it = dominated; it != alphas_.end(); ++it) Archive(std::move(*it));
-  alphas_.erase(dominated, alphas_.end());
-  bool removed = alphas_.size() != before;
+  // The vectors a dominates go to the archive; the others keep their order, and their columns
+  // of the transposed copy move left with them, row by row (a rebuild writes every column with
+  // a stride of `capacity_` doubles: on search_and_safety at 10,240 states it was half the
+  // solver's time).
+  keep_.assign(before, 1);
+  bool removed = false;
+  for (size_t i = 0; i < before; ++i)
+    if (Dominates(a.v, alphas_[i].v)) {
+      keep_[i] = 0;
+      removed = true;
+    }
+  if (removed) {
+    size_t w = 0;
+    for (size_t i = 0; i < before; ++i) {
+      if (!keep_[i]) {
+        Archive(std::move(alphas_[i]));
+        continue;
+      }
+      if (w != i) alphas_[w] = std::move(alphas_[i]);
+      ++w;
+    }
+    alphas_.resize(w);
+    if (!rows_.empty())
+      for (int s = 0; s < num_states_; ++s) {
+        double* row = rows_.data() + static_cast<size_t>(s) * capacity_;
+        size_t k = 0;
+        for (size_t i = 0; i < before; ++i)
+          if (keep_[i]) row[k++] = row[i];
+      }
+  }
   a.id = next_id_++;
   if (num_states_ == 0) num_states_ = static_cast<int>(a.v.size());
   alphas_.push_back(std::move(a));
   if (archive_.size() > 2 * archive_collected_ + 64) CollectArchive();
-  if (removed || alphas_.size() > capacity_) {
+  const size_t k = alphas_.size();
+  if (k > capacity_ || 2 * k + 32 < capacity_) {
     RebuildRows();
   } else {
     const size_t j = alphas_.size() - 1;

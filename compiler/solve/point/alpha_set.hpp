@@ -108,6 +108,7 @@ class AlphaSet {
   /// gather per vector.
   std::vector<double> rows_;
   size_t capacity_ = 0;
+  std::vector<char> keep_;  ///< Add's scratch: which vectors stay
   int num_states_ = 0;
   mutable std::vector<std::vector<double>> out_ = std::vector<std::vector<double>>(1);  ///< per worker
 };
