@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Flat against factored kernels in the whole commands (docs/point-solvers.md, "Factored models"):
 # for each member of the search_and_safety family, `ipomdpc bounds` and `ipomdpc solve --solver
-# sarsop --time-limit T` once with IPOMDPC_KERNELS=flat and once as chosen (auto), each line with
+# sarsop --time-limit T` once with --kernels flat and once as chosen (auto), each line with
 # the bounds, wall and CPU seconds (user + sys, every thread) and peak RSS. The kernels auto
 # picks are those `ipomdpc info` prints (its "Kernels:" line).
 #
@@ -28,9 +28,7 @@ trap 'rm -rf "$tmp"' EXIT
 # run NAME MODE CMD...: the command's JSON (stdout) reduced to the keys below, plus the clocks.
 run() {
   local name=$1 mode=$2; shift 2
-  local env_mode=""
-  [[ "$mode" == auto ]] || env_mode="$mode"
-  IPOMDPC_KERNELS="$env_mode" /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" "$@" >"$tmp/out" 2>"$tmp/err" || true
+  /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" "$@" --kernels "$mode" >"$tmp/out" 2>"$tmp/err" || true
   read -r wall user sys rss <"$tmp/time" || { wall=0; user=0; sys=0; rss=0; }
   python3 - "$name" "$mode" "$wall" "$user" "$sys" "$rss" "$tmp/out" <<'EOF'
 import json, sys

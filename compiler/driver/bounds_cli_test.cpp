@@ -11,9 +11,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <ostream>
 #include <string>
 
-#include "cli_test_run.hpp"
+#include "support/cli.hpp"
+#include "support/models.hpp"
 
 namespace {
 
@@ -21,8 +23,8 @@ namespace fs = std::filesystem;
 
 const std::string kPomdp = std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/";
 
-using ipomdpc::testing::CliRun;
-using ipomdpc::testing::Ipomdpc;
+using ipomdpc::support::CliRun;
+using ipomdpc::support::Ipomdpc;
 
 nlohmann::json Bounds(const std::string& model) {
   CliRun r = Ipomdpc("bounds " + kPomdp + model + " --json");
@@ -51,6 +53,8 @@ struct Exact {
   const char* file;
   double value;  // pomdp-solve's converged V(b0), shared/benchmarks/README.md
 };
+// What gtest prints for the parameter (CTest's names): the model, not the struct's bytes.
+void PrintTo(const Exact& c, std::ostream* os) { *os << c.file; }
 
 class BoundsBracket : public ::testing::TestWithParam<Exact> {};
 
@@ -72,7 +76,8 @@ INSTANTIATE_TEST_SUITE_P(SharedBenchmarks, BoundsBracket,
                          ::testing::Values(Exact{"tiger.95.POMDP", 19.371368}, Exact{"cheese.95.POMDP", 3.486207},
                                            Exact{"mini-hall2.POMDP", 2.714281},
                                            Exact{"shuttle.95.POMDP", 32.889725},
-                                           Exact{"network.POMDP", 293.185287}));
+                                           Exact{"network.POMDP", 293.185287}),
+                         [](const auto& info) { return ipomdpc::support::CaseName(info.param.file); });
 
 TEST(BoundsCli, MissingFileIsAnErrorWithoutOutput) {
   CliRun r = Ipomdpc("bounds " + kPomdp + "no-such-model.POMDP --json");

@@ -46,11 +46,11 @@ std::string SummaryParagraph(const ir::Model& m, const std::string& hash) {
 namespace {
 bool BeliefPerCall(const ir::FactoredSummary& f) {
   return f.belief_ok && f.large &&
-         (f.successors_factored_from != INT64_MAX || ir::GetKernelMode() == ir::KernelMode::kFactored);
+         (f.successors_factored_from != INT64_MAX || f.mode == ir::KernelMode::kFactored);
 }
 const char* BeliefKernel(const ir::FactoredSummary& f) {
   if (!BeliefPerCall(f)) return "flat";
-  return ir::GetKernelMode() == ir::KernelMode::kFactored ? "factored" : "per belief";
+  return f.mode == ir::KernelMode::kFactored ? "factored" : "per belief";
 }
 nlohmann::ordered_json KernelsJsonOf(const std::optional<ir::FactoredSummary>& f) {
   if (!f) return {{"transition_product", "flat"}, {"fib_backup", "flat"}, {"belief_update", "flat"}};
@@ -60,8 +60,8 @@ nlohmann::ordered_json KernelsJsonOf(const std::optional<ir::FactoredSummary>& f
 }
 }  // namespace
 
-std::string KernelsText(const ir::Model& m) {
-  auto f = ir::SummarizeFactored(m);
+std::string KernelsText(const ir::Model& m, ir::KernelMode mode) {
+  auto f = ir::SummarizeFactored(m, mode);
   if (!f) return "Kernels: flat (the model has no factored transition)\n";
   return fmt::format("Kernels: T w {}, FIB backup {}, belief update {}\n", f->product.factored ? "factored" : "flat",
                      f->fib.factored ? "factored" : "flat",
@@ -69,9 +69,11 @@ std::string KernelsText(const ir::Model& m) {
                                                                    : BeliefKernel(*f));
 }
 
-nlohmann::ordered_json KernelsJson(const ir::Model& m) { return KernelsJsonOf(ir::SummarizeFactored(m)); }
+nlohmann::ordered_json KernelsJson(const ir::Model& m, ir::KernelMode mode) {
+  return KernelsJsonOf(ir::SummarizeFactored(m, mode));
+}
 
-std::string StructureText(const ir::Model& m) {
+std::string StructureText(const ir::Model& m, ir::KernelMode mode) {
   if (!m.structure) return "";
   std::string out = "Structure:\n";
   auto factors = [&](const char* what, const std::vector<ir::Factor>& fs) {
@@ -84,12 +86,12 @@ std::string StructureText(const ir::Model& m) {
   factors("state", m.structure->state_factors);
   factors("observation", m.structure->observation_factors);
   for (const auto& n : m.structure->notes) out += "  " + n + "\n";
-  if (auto f = ir::SummarizeFactored(m))
+  if (auto f = ir::SummarizeFactored(m, mode))
     for (const auto& line : f->Lines()) out += "  " + line + "\n";
   return out;
 }
 
-nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash) {
+nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash, ir::KernelMode mode) {
   nlohmann::ordered_json j;
   auto [rmin, rmax] = RewardRange(m);
   j["format"] = m.format;
@@ -116,7 +118,7 @@ nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash) 
                       {"observation_factors", factors(m.structure->observation_factors)},
                       {"notes", m.structure->notes}};
   }
-  const std::optional<ir::FactoredSummary> f = ir::SummarizeFactored(m);
+  const std::optional<ir::FactoredSummary> f = ir::SummarizeFactored(m, mode);
   if (f) {
     auto components = [](const std::vector<ir::FactoredSummary::Component>& cs) {
       nlohmann::ordered_json a = nlohmann::ordered_json::array();

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <climits>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 
 namespace ipomdpc::ir {
 
@@ -48,67 +46,71 @@ std::string Thousands(int64_t n) {
 
 }  // namespace
 
-KernelMode GetKernelMode() {
-  static const KernelMode mode = [] {
-    const char* e = std::getenv("IPOMDPC_KERNELS");
-    if (e && std::strcmp(e, "flat") == 0) return KernelMode::kFlat;
-    if (e && std::strcmp(e, "factored") == 0) return KernelMode::kFactored;
-    return KernelMode::kAuto;
-  }();
-  return mode;
+std::optional<KernelMode> ParseKernelMode(const std::string& name) {
+  if (name == "auto") return KernelMode::kAuto;
+  if (name == "flat") return KernelMode::kFlat;
+  if (name == "factored") return KernelMode::kFactored;
+  return std::nullopt;
 }
 
-bool ConsiderFactored(const Model& m) {
-  const KernelMode mode = GetKernelMode();
+const char* KernelModeName(KernelMode mode) {
+  switch (mode) {
+    case KernelMode::kFlat: return "flat";
+    case KernelMode::kFactored: return "factored";
+    default: return "auto";
+  }
+}
+
+bool ConsiderFactored(const Model& m, KernelMode mode) {
   if (mode == KernelMode::kFlat || !m.dbn || !DbnFits(*m.dbn, m)) return false;
   return mode == KernelMode::kFactored || m.TransitionNonzeros() >= kMinFactoredNonzeros;
 }
 
 namespace {
-// The cost model's verdict, or "factored" whenever there is a plan under IPOMDPC_KERNELS=factored.
-bool Pick(const Model& m, bool ok, double factored_cost, double flat_cost) {
-  if (!ConsiderFactored(m) || !ok) return false;
-  return GetKernelMode() == KernelMode::kFactored || factored_cost < flat_cost;
+// The cost model's verdict, or "factored" whenever there is a plan under kFactored.
+bool Pick(const Model& m, KernelMode mode, bool ok, double factored_cost, double flat_cost) {
+  if (!ConsiderFactored(m, mode) || !ok) return false;
+  return mode == KernelMode::kFactored || factored_cost < flat_cost;
 }
 }  // namespace
 
-KernelChoice ChooseTransitionProduct(const Model& m, const DbnTransitionProduct& product) {
+KernelChoice ChooseTransitionProduct(const Model& m, const DbnTransitionProduct& product, KernelMode mode) {
   KernelChoice c;
   for (int a = 0; a < m.num_actions(); ++a) {
     c.flat_ops += m.T[a].nonZeros();
     if (product.ok()) c.factored_ops += product.Ops(a);
   }
-  c.factored = Pick(m, product.ok(), kProductOpCost * static_cast<double>(c.factored_ops), static_cast<double>(c.flat_ops));
+  c.factored = Pick(m, mode, product.ok(), kProductOpCost * static_cast<double>(c.factored_ops), static_cast<double>(c.flat_ops));
   return c;
 }
 
-KernelChoice ChooseFib(const Model& m, const DbnFibBackup& fib) {
+KernelChoice ChooseFib(const Model& m, const DbnFibBackup& fib, KernelMode mode) {
   KernelChoice c;
   c.flat_ops = fib.FlatOps();
   if (fib.ok()) c.factored_ops = fib.Ops();
-  c.factored = Pick(m, fib.ok(), kFibOpCost * static_cast<double>(c.factored_ops), static_cast<double>(c.flat_ops));
+  c.factored = Pick(m, mode, fib.ok(), kFibOpCost * static_cast<double>(c.factored_ops), static_cast<double>(c.flat_ops));
   return c;
 }
 
-std::unique_ptr<DbnTransitionProduct> MakeTransitionProduct(const Model& m) {
-  if (!ConsiderFactored(m)) return nullptr;
+std::unique_ptr<DbnTransitionProduct> MakeTransitionProduct(const Model& m, KernelMode mode) {
+  if (!ConsiderFactored(m, mode)) return nullptr;
   auto p = std::make_unique<DbnTransitionProduct>(*m.dbn);
-  if (!ChooseTransitionProduct(m, *p).factored) return nullptr;
+  if (!ChooseTransitionProduct(m, *p, mode).factored) return nullptr;
   return p;
 }
 
-std::unique_ptr<DbnFibBackup> MakeFibBackup(const Model& m) {
-  if (!ConsiderFactored(m)) return nullptr;
+std::unique_ptr<DbnFibBackup> MakeFibBackup(const Model& m, KernelMode mode) {
+  if (!ConsiderFactored(m, mode)) return nullptr;
   auto f = std::make_unique<DbnFibBackup>(m);
-  if (!ChooseFib(m, *f).factored) return nullptr;
+  if (!ChooseFib(m, *f, mode).factored) return nullptr;
   return f;
 }
 
-ChosenBeliefUpdater::ChosenBeliefUpdater(const Model& m) : flat_(m) {
-  if (!ConsiderFactored(m)) return;
+ChosenBeliefUpdater::ChosenBeliefUpdater(const Model& m, KernelMode mode) : flat_(m) {
+  if (!ConsiderFactored(m, mode)) return;
   factored_ = std::make_unique<DbnBeliefUpdater>(m);
   if (!factored_->ok()) factored_.reset();
-  always_factored_ = GetKernelMode() == KernelMode::kFactored;
+  always_factored_ = mode == KernelMode::kFactored;
 }
 
 void ChosenBeliefUpdater::Successors(const SparseBelief& b, int a, std::vector<Successor>* out,
@@ -127,7 +129,7 @@ double ChosenBeliefUpdater::Update(const SparseBelief& b, int a, int z, SparseBe
   return flat_.Update(b, a, z, out);
 }
 
-std::optional<FactoredSummary> SummarizeFactored(const Model& m) {
+std::optional<FactoredSummary> SummarizeFactored(const Model& m, KernelMode mode) {
   if (!m.dbn || !DbnFits(*m.dbn, m)) return std::nullopt;
   const Dbn& d = *m.dbn;
   FactoredSummary f;
@@ -150,14 +152,15 @@ std::optional<FactoredSummary> SummarizeFactored(const Model& m) {
   f.flat_o_bytes = SparseBytes(m.O);
   DbnTransitionProduct product(d);
   f.product_ok = product.ok();
-  f.product = ChooseTransitionProduct(m, product);
+  f.product = ChooseTransitionProduct(m, product, mode);
   if (product.ok())
     for (int c : product.order()) f.product_order.push_back(Name(m, false, c) + "'");
   DbnFibBackup fib(m);
   f.fib_ok = fib.ok();
-  f.fib = ChooseFib(m, fib);
+  f.fib = ChooseFib(m, fib, mode);
   f.flat_t_nonzeros = m.TransitionNonzeros();
-  f.large = ConsiderFactored(m);
+  f.mode = mode;
+  f.large = ConsiderFactored(m, mode);
   DbnBeliefUpdater upd(m);
   f.belief_ok = upd.ok();
   f.successors_factored_from = INT64_MAX;
@@ -184,11 +187,10 @@ std::vector<std::string> FactoredSummary::Lines() const {
                 Bytes(transition_cpt_bytes) + " (flat T " + Bytes(flat_t_bytes) + "); " + parents(transition));
   out.push_back("factored observation: " + std::to_string(observation.size()) + " components, CPTs " +
                 Bytes(observation_cpt_bytes) + " (flat O " + Bytes(flat_o_bytes) + "); " + parents(observation));
-  const KernelMode mode = GetKernelMode();
   if (mode == KernelMode::kFlat)
-    out.push_back("kernels: all flat (IPOMDPC_KERNELS=flat)");
+    out.push_back("kernels: all flat (--kernels flat)");
   else if (mode == KernelMode::kFactored)
-    out.push_back("kernels: factored wherever there is a plan (IPOMDPC_KERNELS=factored)");
+    out.push_back("kernels: factored wherever there is a plan (--kernels factored)");
   else if (!large)
     out.push_back("kernels: all flat (T has " + Thousands(flat_t_nonzeros) + " nonzeros, under the " +
                   Thousands(kMinFactoredNonzeros) + " from which factored ones are considered)");

@@ -39,15 +39,17 @@ inline constexpr double kFibOpCost = 1.0;
 /// Nonzeros of the flat T (over the actions) from which factored kernels are considered.
 inline constexpr int64_t kMinFactoredNonzeros = int64_t{1} << 17;
 
-/// How kernels are chosen: kAuto as above; env IPOMDPC_KERNELS=flat forces every kernel flat,
-/// =factored every kernel that has a plan factored (every belief update included, whatever its
-/// support), for measuring one against the other (bench/structured/flat_vs_factored.sh).
+/// How kernels are chosen (--kernels): kAuto as above; kFlat every kernel flat; kFactored every
+/// kernel that has a plan factored, every belief update included whatever its support (for
+/// measuring one against the other: bench/structured/flat_vs_factored.sh).
 enum class KernelMode { kAuto, kFlat, kFactored };
-KernelMode GetKernelMode();
+/// "auto", "flat", "factored" (nullopt for anything else), and back.
+std::optional<KernelMode> ParseKernelMode(const std::string& name);
+const char* KernelModeName(KernelMode mode);
 
 /// Whether m has a DBN that fits it and a T large enough for factored kernels to be considered
-/// (any size under IPOMDPC_KERNELS=factored, none under =flat).
-bool ConsiderFactored(const Model& m);
+/// (any size under kFactored, none under kFlat).
+bool ConsiderFactored(const Model& m, KernelMode mode = KernelMode::kAuto);
 
 struct KernelChoice {
   int64_t flat_ops = 0;      ///< summed over the actions
@@ -56,22 +58,23 @@ struct KernelChoice {
 };
 
 /// T_a w by elimination against the flat product.
-KernelChoice ChooseTransitionProduct(const Model& m, const DbnTransitionProduct& product);
+KernelChoice ChooseTransitionProduct(const Model& m, const DbnTransitionProduct& product,
+                                     KernelMode mode = KernelMode::kAuto);
 /// The FIB backup over the DBN against the flat rows.
-KernelChoice ChooseFib(const Model& m, const DbnFibBackup& fib);
+KernelChoice ChooseFib(const Model& m, const DbnFibBackup& fib, KernelMode mode = KernelMode::kAuto);
 
 /// The elimination product when ChooseTransitionProduct picks it, else null (flat).
-std::unique_ptr<DbnTransitionProduct> MakeTransitionProduct(const Model& m);
+std::unique_ptr<DbnTransitionProduct> MakeTransitionProduct(const Model& m, KernelMode mode = KernelMode::kAuto);
 /// The factored FIB backup when ChooseFib picks it, else null (flat).
-std::unique_ptr<DbnFibBackup> MakeFibBackup(const Model& m);
+std::unique_ptr<DbnFibBackup> MakeFibBackup(const Model& m, KernelMode mode = KernelMode::kAuto);
 
 /// The belief update of a model: ir::BeliefUpdater, and beside it DbnBeliefUpdater when
-/// ConsiderFactored(m); each call runs the one DbnBeliefUpdater::PreferFactored estimates faster
-/// at its belief (Update: the factored one). The results agree to rounding (1e-12) and depend on
+/// ConsiderFactored(m, mode); each call runs the one DbnBeliefUpdater::PreferFactored estimates
+/// faster at its belief (under kFactored: always the factored one; Update: the factored one). The results agree to rounding (1e-12) and depend on
 /// the belief only. Not thread-safe: one per thread.
 class ChosenBeliefUpdater {
  public:
-  explicit ChosenBeliefUpdater(const Model& m);
+  explicit ChosenBeliefUpdater(const Model& m, KernelMode mode = KernelMode::kAuto);
   /// As BeliefUpdater::Successors.
   void Successors(const SparseBelief& b, int a, std::vector<Successor>* out, double min_probability = 0) const;
   /// As BeliefUpdater::Update.
@@ -84,7 +87,7 @@ class ChosenBeliefUpdater {
  private:
   BeliefUpdater flat_;
   std::unique_ptr<DbnBeliefUpdater> factored_;
-  bool always_factored_ = false;  ///< IPOMDPC_KERNELS=factored
+  bool always_factored_ = false;  ///< KernelMode::kFactored
   mutable int64_t flat_calls_ = 0, factored_calls_ = 0;
 };
 
@@ -102,6 +105,7 @@ struct FactoredSummary {
   KernelChoice product;
   bool fib_ok = false;
   KernelChoice fib;
+  KernelMode mode = KernelMode::kAuto;
   bool large = false;  ///< ConsiderFactored: T has at least kMinFactoredNonzeros nonzeros (or forced)
   int64_t flat_t_nonzeros = 0;
   bool belief_ok = false;
@@ -114,6 +118,6 @@ struct FactoredSummary {
 };
 
 /// Empty without a DBN that fits m.
-std::optional<FactoredSummary> SummarizeFactored(const Model& m);
+std::optional<FactoredSummary> SummarizeFactored(const Model& m, KernelMode mode = KernelMode::kAuto);
 
 }  // namespace ipomdpc::ir

@@ -140,10 +140,26 @@ bool Validate(Model& m, const ValidateOptions& opts, diag::Sink& sink, const Loc
   return CheckRow(m, m.start.data(), S, {RowRef::kStart, -1, -1}, opts, sink, locate) && ok;
 }
 
-std::string Sha256Hex(std::string_view bytes) {
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr);
+std::optional<diag::Diagnostic> FirstValidationError(Model& m, const ValidateOptions& opts, diag::Sink& sink,
+                                                     const LocateFn& locate) {
+  diag::Sink local;
+  const bool ok = Validate(m, opts, local, locate);
+  const diag::Diagnostic* first_error = nullptr;
+  for (const auto& d : local.diagnostics()) {
+    if (d.severity == diag::Severity::kError) {
+      if (!first_error) first_error = &d;
+    } else {
+      sink.Report(d);
+    }
+  }
+  if (first_error) return *first_error;
+  if (!ok) return diag::Error("the model is not valid");
+  return std::nullopt;
+}
+
+namespace {
+// A digest as lowercase hex digits.
+std::string Hex(const unsigned char* md, unsigned int len) {
   static const char* kHex = "0123456789abcdef";
   std::string out;
   for (unsigned int i = 0; i < len; ++i) {
@@ -151,6 +167,14 @@ std::string Sha256Hex(std::string_view bytes) {
     out.push_back(kHex[md[i] & 15]);
   }
   return out;
+}
+}  // namespace
+
+std::string Sha256Hex(std::string_view bytes) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr);
+  return Hex(md, len);
 }
 
 namespace {
@@ -196,13 +220,7 @@ class CanonicalWriter {
     unsigned char md[EVP_MAX_MD_SIZE];
     unsigned int len = 0;
     EVP_DigestFinal_ex(ctx_, md, &len);
-    static const char* kHex = "0123456789abcdef";
-    std::string out;
-    for (unsigned int i = 0; i < len; ++i) {
-      out.push_back(kHex[md[i] >> 4]);
-      out.push_back(kHex[md[i] & 15]);
-    }
-    return out;
+    return Hex(md, len);
   }
 
  private:

@@ -6,11 +6,11 @@
 #include <string>
 #include <utility>
 
+#include "core/evaluate.hpp"
+#include "core/policy_graph.hpp"
+#include "core/value_function.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
-#include "policy/evaluate.hpp"
-#include "policy/policy_graph.hpp"
-#include "solve/value_function.hpp"
 
 namespace ipomdpc::policy {
 
@@ -48,7 +48,19 @@ struct ExtractReport {
 /// both graphs when the belief-method one is worth less than the vectors at b0: the plans, with
 /// the edges never taken from b0 sent to the start node and the nodes never visited dropped
 /// (PruneUnvisited), are worth exactly the vectors there; the better of the two is returned.
-diag::Expected<PolicyGraph> Extract(const ir::Model& m, const solve::ValueFunction& vf,
-                                    ExtractReport* report = nullptr, const EvaluateOptions& eval = {});
+/// Seconds the plans' graph of a point-based solver's `vectors` vectors takes to build and
+/// certify on m (measured per element on search_and_safety, RockSample[7,8] and hallway:
+/// docs/point-solvers.md, "Time limits"). Under a time limit Extract tries the plans only when
+/// this much is left.
+double PlansSeconds(const ir::Model& m, int64_t vectors);
+
+diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf,
+                                          ExtractReport* report = nullptr, const core::EvaluateOptions& eval = {});
+
+/// From a solver's own policy graph (the controller solvers': SolveResult::graph), which must
+/// carry a value vector per node: as from the closed value function of those vectors and
+/// successors (the start node is the node best at b0 by its vector), so both give the same graph.
+diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::PolicyGraph& graph,
+                                          ExtractReport* report = nullptr, const core::EvaluateOptions& eval = {});
 
 }  // namespace ipomdpc::policy

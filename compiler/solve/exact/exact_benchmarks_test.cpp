@@ -8,25 +8,19 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 
-#include "parse/cassandra/parser.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve {
 namespace {
 
-ir::Model Load(const std::string& name) {
-  diag::Sink sink;
-  auto m = parse::ParseCassandraFile(std::string(IPOMDPC_BENCHMARKS_DIR) + "/pomdp/" + name, {}, sink);
-  EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.error().message);
-  return m.ok() ? std::move(*m) : ir::Model{};
-}
-
 SolveResult Solve(const ir::Model& m, const std::string& solver) {
   SolverOptions o;
   o.solver = solver;
-  o.lp = "dense";
+  o.exact.lp = "dense";
   auto s = MakeSolver(o);
   StopControl stop(120.0);
   auto r = (**s)(m, stop);
@@ -34,30 +28,21 @@ SolveResult Solve(const ir::Model& m, const std::string& solver) {
   return std::move(*r);
 }
 
-double SetDistance(const ValueFunction& x, const ValueFunction& y) {
-  auto one_way = [](const ValueFunction& p, const ValueFunction& q) {
-    double worst = 0;
-    for (const auto& a : p.vectors) {
-      double best = 1e300;
-      for (const auto& b : q.vectors) best = std::min(best, (a.values - b.values).cwiseAbs().maxCoeff());
-      worst = std::max(worst, best);
-    }
-    return worst;
-  };
-  return std::max(one_way(x, y), one_way(y, x));
-}
+using support::SetDistance;
 
 struct Case {
   const char* file;
   double value;  // README: exact V(b0), pomdp-solve converged (6 decimals)
   int epochs;    // README: pomdp-solve incprune epochs
 };
+// What gtest prints for the parameter (CTest's names): the model, not the struct's bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }
 
 class BenchmarkTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BenchmarkTest, IncpruneAndWitnessReproduceTheExactValue) {
   const Case& c = GetParam();
-  ir::Model m = Load(c.file);
+  ir::Model m = support::LoadModel(c.file);
   SolveResult inc = Solve(m, "incprune");
   ASSERT_TRUE(inc.stats.converged) << c.file;
   EXPECT_NEAR(inc.value_function.ValueAt(m.start), c.value, 1e-6) << c.file;
@@ -72,7 +57,8 @@ TEST_P(BenchmarkTest, IncpruneAndWitnessReproduceTheExactValue) {
 INSTANTIATE_TEST_SUITE_P(Shared, BenchmarkTest,
                          ::testing::Values(Case{"tiger.95.POMDP", 19.371368, 477},
                                            Case{"cheese.95.POMDP", 3.486207, 444},
-                                           Case{"mini-hall2.POMDP", 2.714281, 440}));
+                                           Case{"mini-hall2.POMDP", 2.714281, 440}),
+                         [](const auto& info) { return support::CaseName(info.param.file); });
 
 // Optional: pomdp-solve's own answer on the same machine (skipped unless POMDP_SOLVE is set).
 TEST(PomdpSolve, SameValueAsPomdpSolveWhenAvailable) {
@@ -84,7 +70,7 @@ TEST(PomdpSolve, SameValueAsPomdpSolveWhenAvailable) {
     std::string cmd = std::string(bin) + " -pomdp " + model + " -method incprune -o " + prefix + " > /dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::ifstream in(prefix + ".alpha");
-    ir::Model m = Load(f);
+    ir::Model m = support::LoadModel(f);
     double best = -1e300;
     std::string line;
     while (std::getline(in, line)) {

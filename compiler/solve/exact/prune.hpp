@@ -24,10 +24,13 @@
 #include <vector>
 
 #include "solve/exact/dominance_lp.hpp"
-#include "solve/stop.hpp"
+#include "solve/solver.hpp"
 
-namespace ipomdpc::solve {
+namespace ipomdpc::core {
 class WorkerPool;
+}  // namespace ipomdpc::core
+namespace ipomdpc::solve {
+using core::WorkerPool;
 }  // namespace ipomdpc::solve
 
 namespace ipomdpc::solve::exact {

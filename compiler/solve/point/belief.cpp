@@ -6,9 +6,9 @@
 
 namespace ipomdpc::solve::point {
 
-PointModel::PointModel(const ir::Model& m, int threads)
+PointModel::PointModel(const ir::Model& m, int threads, ir::KernelMode kernels)
     : m_(m), S_(m.num_states()), A_(m.num_actions()), Z_(m.num_observations()), gamma_(m.discount),
-      updater_(m) {
+      updater_(m, kernels), kernels_(kernels) {
   r_.resize(A_);
   for (int a = 0; a < A_; ++a) r_[a] = m.R.col(a);
   r_min_ = m.R.size() ? m.R.minCoeff() : 0;
@@ -16,7 +16,7 @@ PointModel::PointModel(const ir::Model& m, int threads)
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
   slot_.assign(Z_, -1);
   w_.resize(S_);
-  product_ = ir::MakeTransitionProduct(m);
+  product_ = ir::MakeTransitionProduct(m, kernels);
   t_mass_.assign(A_, 1.0);
   for (int a = 0; a < A_; ++a) {
     const auto& T = m.T[a];
@@ -62,7 +62,7 @@ ir::RangeRunner PointModel::Runner() const {
 
 const ir::DbnFibBackup* PointModel::fib() const {
   if (!fib_chosen_) {
-    fib_ = ir::MakeFibBackup(m_);
+    fib_ = ir::MakeFibBackup(m_, kernels_);
     fib_chosen_ = true;
   }
   return fib_.get();

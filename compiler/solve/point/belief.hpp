@@ -18,7 +18,7 @@
 #include "ir/belief.hpp"
 #include "ir/dbn_choice.hpp"
 #include "ir/model.hpp"
-#include "solve/value_function.hpp"
+#include "solve/solver.hpp"
 #include "solve/worker_pool.hpp"
 
 namespace ipomdpc::solve::point {
@@ -46,7 +46,8 @@ class PointModel {
  public:
   /// `threads`: workers for the dense kernels (T_a w, the bound sweeps) of large models; the
   /// results are the same bytes for every thread count (each row is computed by the same code).
-  explicit PointModel(const ir::Model& m, int threads = 1);
+  /// `kernels`: how the kernels of a model with factors are chosen (ir/dbn_choice.hpp).
+  explicit PointModel(const ir::Model& m, int threads = 1, ir::KernelMode kernels = ir::KernelMode::kAuto);
   ~PointModel();
   const ir::Model& model() const { return m_; }
   int num_states() const { return S_; }
@@ -113,6 +114,7 @@ class PointModel {
   mutable std::vector<Eigen::VectorXd> policy_scratch_;
   mutable std::unique_ptr<ir::DbnFibBackup> fib_;
   mutable bool fib_chosen_ = false;
+  ir::KernelMode kernels_;
   mutable std::vector<int32_t> slot_;  ///< per z: index into a backup's `chosen`, or -1
   mutable Eigen::VectorXd w_;
 };

@@ -11,10 +11,9 @@
 
 #include "solve/point/alpha_set.hpp"
 #include "solve/point/belief.hpp"
+#include "solve/point/point_common.hpp"
 #include "solve/point/sawtooth.hpp"
-#include "solve/progress.hpp"
 #include "solve/solver.hpp"
-#include "solve/stop.hpp"
 
 namespace ipomdpc::solve::point {
 
@@ -43,8 +42,8 @@ class BeliefSetState {
   SolveResult Finish(const std::string& solver, int iterations, bool converged);
   const StopControl& stop() const { return stop_; }
   /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
-  /// handle the vectors found so far (SolverOptions::finish_seconds).
-  bool OutOfTime();
+  /// handle the vectors found so far (PointOptions::finish_seconds).
+  bool OutOfTime() { return finish_.OutOfTime(stop_, lower_.size()); }
   int64_t peak_vectors = 0;
 
  private:
@@ -60,8 +59,7 @@ class BeliefSetState {
   Progress progress_;
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
-  std::function<double(int64_t)> finish_seconds_;
-  bool finish_reserve_hit_ = false;
+  FinishReserve finish_;
 };
 
 }  // namespace ipomdpc::solve::point

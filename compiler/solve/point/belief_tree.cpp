@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <limits>
 
@@ -22,12 +21,12 @@ Eigen::VectorXd CornerMax(const std::vector<Eigen::VectorXd>& v) {
 
 SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : m_(m),
-      pm_(m, PointThreads(opts)),
+      pm_(m, PointThreads(opts), PointKernels(opts)),
       stop_(stop),
-      precision_(opts.precision),
+      precision_(opts.point.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),
       progress_(opts.progress),
-      observer_(opts.observer), finish_seconds_(opts.finish_seconds) {
+      observer_(opts.point.observer), finish_(opts.point.finish_seconds) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   lower_.SetWorkers(pm_.workers());
   upper_.SetWorkers(pm_.workers());
@@ -47,6 +46,40 @@ void SearchState::Refresh(int n) {
     lower_.Value(c.b, &c.lcache, worker);
     upper_.Value(c.b, &c.ucache, worker);
   });
+}
+
+int SearchState::GreedyUpperAction(int n) {
+  Expand(n);
+  Refresh(n);
+  int best_a = 0;
+  double best_q = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < pm_.num_actions(); ++a) {
+    const double q = UpperQ(n, a);
+    nodes_[n].q_upper[a] = q;
+    if (q > best_q) {
+      best_q = q;
+      best_a = a;
+    }
+  }
+  return best_a;
+}
+
+SolveResult SearchState::RunTrials(const std::string& solver, const PointOptions& o,
+                                   const std::function<void(double eps)>& trial) {
+  int trials = 0;
+  bool converged = false;
+  while (true) {
+    const double gap = Upper(root()) - Lower(root());
+    if (gap <= o.precision) {
+      converged = true;
+      break;
+    }
+    if (OutOfTime()) break;
+    trial(TrialEpsilon(gap, o, trials));
+    ++trials;
+    ReportProgress(solver);
+  }
+  return Finish(solver, trials, converged);
 }
 
 int SearchState::NodeFor(SparseBelief b, int depth) {
@@ -88,19 +121,11 @@ double SearchState::Upper(int n) {
   return upper_.Value(nodes_[n].b, &nodes_[n].ucache);
 }
 
-double SearchState::UpperQ(int n, int a) {
+double SearchState::Q(int n, int a, double (SearchState::*bound)(int)) {
   Expand(n);
   double q = nodes_[n].reward[a];
   const double g = pm_.discount();
-  for (const Edge& e : nodes_[n].edges[a]) q += g * e.p * Upper(e.child);
-  return q;
-}
-
-double SearchState::LowerQ(int n, int a) {
-  Expand(n);
-  double q = nodes_[n].reward[a];
-  const double g = pm_.discount();
-  for (const Edge& e : nodes_[n].edges[a]) q += g * e.p * Lower(e.child);
+  for (const Edge& e : nodes_[n].edges[a]) q += g * e.p * (this->*bound)(e.child);
   return q;
 }
 
@@ -146,22 +171,10 @@ void SearchState::ReportProgress(const std::string& solver, bool force) {
 }
 
 SolveResult SearchState::Finish(const std::string& solver, int iterations, bool converged) {
-  SolveResult res;
-  res.value_function = lower_.Export(pm_.num_states(), pm_.num_observations());
-  res.stats.solver = solver;
-  res.stats.iterations = iterations;
-  res.stats.converged = converged;
-  res.stats.seconds = stop_.Elapsed();
-  res.stats.lower = Lower(root());
-  res.stats.upper = Upper(root());
+  SolveResult res = FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
+                   Lower(root()), Upper(root()), std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())),
+                   stop_, finish_, [&] { ReportProgress(solver, true); });
   pm_.ReportKernels(&res.stats);
-  res.stats.interrupted = StopControl::Interrupted();
-  res.stats.timed_out = !converged && !res.stats.interrupted && (stop_.TimedOut() || finish_reserve_hit_);
-  res.stats.peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
-  ReportProgress(solver, true);
-  if (res.stats.interrupted)  // said even without progress lines
-    std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
-                 solver.c_str(), *res.stats.lower, *res.stats.upper);
   return res;
 }
 
@@ -179,14 +192,6 @@ SawtoothUpperBound InitSearchBounds(const PointModel& pm, const ir::Model& m, co
   }
   ActionVectors fib = FibVectors(pm, bo, &stop);
   return SawtoothUpperBound(CornerMax(fib.vectors), fib.vectors);
-}
-
-bool SearchState::OutOfTime() {
-  if (stop_.ShouldStop()) return true;
-  if (!finish_seconds_ || !stop_.HasDeadline()) return false;
-  if (stop_.Remaining() >= finish_seconds_(static_cast<int64_t>(lower_.size()))) return false;
-  finish_reserve_hit_ = true;
-  return true;
 }
 
 }  // namespace ipomdpc::solve::point

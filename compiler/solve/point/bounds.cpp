@@ -442,8 +442,8 @@ ActionVectors BlindPolicyVectors(const PointModel& pm, const BoundOptions& opts,
   return out;
 }
 
-InitialBounds ComputeInitialBounds(const ir::Model& m, const StopControl* stop, int threads) {
-  PointModel pm(m, threads);
+InitialBounds ComputeInitialBounds(const ir::Model& m, const StopControl* stop, int threads, ir::KernelMode kernels) {
+  PointModel pm(m, threads, kernels);
   InitialBounds out;
   SparseBelief b0 = SparseBelief::FromDense(m.start);
   BoundOptions bo;

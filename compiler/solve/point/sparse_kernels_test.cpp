@@ -21,13 +21,13 @@
 #include <vector>
 
 #include "ir/dbn.hpp"
-#include "parse/cassandra/parser.hpp"
 #include "sema/lower.hpp"
 #include "solve/point/alpha_set.hpp"
 #include "solve/point/belief.hpp"
 #include "solve/point/bounds.hpp"
 #include "solve/point/point_common.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve::point {
 namespace {
@@ -49,11 +49,8 @@ std::vector<Named> AllModels() {
   std::sort(files.begin(), files.end());
   std::vector<Named> out;
   for (const auto& f : files) {
-    diag::Sink sink;
-    auto m = fs::path(f).extension() == ".ipomdp" ? sema::LoadIpomdpFile(f, {}, sink)
-                                                  : parse::ParseCassandraFile(f, {}, sink);
-    EXPECT_TRUE(m.ok()) << f;
-    if (m.ok() && m->discount < 1) out.push_back({fs::path(f).filename().string(), std::move(*m)});
+    ir::Model m = support::LoadModel(f);  // as ipomdpc loads it; a failure fails the test
+    if (m.num_states() > 0 && m.discount < 1) out.push_back({fs::path(f).filename().string(), std::move(m)});
   }
   return out;
 }
@@ -273,7 +270,7 @@ TEST(Threads, OneAndTwoWorkersGiveTheSameBytes) {
       SolverOptions opts;
       opts.solver = "sarsop";
       opts.threads = threads;
-      opts.precision = name == "hallway.POMDP" ? 0.35 : name == "search_and_safety.ipomdp" ? 2.0 : 1e-3;
+      opts.point.precision = name == "hallway.POMDP" ? 0.35 : name == "search_and_safety.ipomdp" ? 2.0 : 1e-3;
       auto s = MakeSolver(opts);
       StopControl stop;
       auto r = (**s)(m, stop);
@@ -335,6 +332,12 @@ TEST(Factored, BoundsAndKernelsEqualTheFlatOnes) {
     ASSERT_TRUE(fact.factored_product());
     ASSERT_FALSE(flat.factored_product());
     ASSERT_TRUE(fact.updater().has_factored());
+    ASSERT_TRUE(fact.fib());
+    // --kernels flat on the model with its DBN: flat as without it.
+    const PointModel forced(m, 1, ir::KernelMode::kFlat);
+    EXPECT_FALSE(forced.factored_product());
+    EXPECT_FALSE(forced.updater().has_factored());
+    EXPECT_FALSE(forced.fib());
     const double tol = 1e-9 * Scale(m);
     Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(m.num_states(), -3.0, 7.0), x, y;
     for (int a = 0; a < m.num_actions(); ++a) {
