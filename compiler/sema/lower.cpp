@@ -67,6 +67,15 @@ class Lowerer {
     num_obs_ = ko == 0 ? 1 : obs_stride_[0] * ObsSize(0);
     obs_acc_.resize(ko);
     obs_dists_.resize(ko);
+    // A factor of one value is a constant (e.g. a range 0..n-1 at n = 1): it adds nothing to the
+    // names or the structure, so a model keeps its IR when a size parameter collapses a factor.
+    // The mixed-radix index is the same with or without it (its stride factor is 1).
+    named_.assign(k, true);
+    for (int c = 0; c < k; ++c) named_[c] = !IsConstantFactor(c);
+    if (std::none_of(named_.begin(), named_.end(), [](bool b) { return b; })) named_.assign(k, true);
+    obs_named_.assign(ko, true);
+    for (int o = 0; o < ko; ++o) obs_named_[o] = !IsConstantFactor(p_.observations[o].of);
+    if (std::none_of(obs_named_.begin(), obs_named_.end(), [](bool b) { return b; })) obs_named_.assign(ko, true);
   }
 
   ir::Model Run() {
@@ -128,6 +137,9 @@ class Lowerer {
 
  private:
   int ObsSize(int o) const { return p_.comps[p_.observations[o].of].size(); }
+  bool IsConstantFactor(int c) const {
+    return p_.comps[c].kind == Component::kFactor && p_.comps[c].size() == 1;
+  }
 
   void Decode(int s, int* idx) const {
     for (size_t c = 0; c < p_.comps.size(); ++c) {
@@ -139,7 +151,8 @@ class Lowerer {
   std::string StateName(const int* idx) const {
     std::string n;
     for (size_t c = 0; c < p_.comps.size(); ++c) {
-      if (c) n += '/';
+      if (!named_[c]) continue;
+      if (!n.empty()) n += '/';
       n += p_.comps[c].labels[idx[c]];
     }
     return n;
@@ -353,9 +366,11 @@ class Lowerer {
       std::string n;
       int rest = z;
       for (int o = 0; o < ko; ++o) {
-        if (o) n += '/';
-        n += p_.comps[p_.observations[o].of].labels[rest / obs_stride_[o]];
+        const int v = rest / obs_stride_[o];
         rest %= obs_stride_[o];
+        if (!obs_named_[o]) continue;
+        if (!n.empty()) n += '/';
+        n += p_.comps[p_.observations[o].of].labels[v];
       }
       m.observations.push_back(std::move(n));
     }
@@ -413,8 +428,11 @@ class Lowerer {
 
   void FillStructure(ir::Model& m) const {
     ir::Structure st;
-    for (const auto& c : p_.comps) st.state_factors.push_back({c.name, c.labels});
-    for (const auto& o : p_.observations) st.observation_factors.push_back({o.name, p_.comps[o.of].labels});
+    for (size_t c = 0; c < p_.comps.size(); ++c)
+      if (named_[c]) st.state_factors.push_back({p_.comps[c].name, p_.comps[c].labels});
+    for (size_t o = 0; o < p_.observations.size(); ++o)
+      if (obs_named_[o])
+        st.observation_factors.push_back({p_.observations[o].name, p_.comps[p_.observations[o].of].labels});
     auto join = [](const std::vector<std::string>& v) {
       std::string s;
       for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
@@ -429,14 +447,22 @@ class Lowerer {
         line += (j ? ", " : "") + p_.model_names[j] + " (prior " + Num(p_.model_priors[j]) + ")";
       st.notes.push_back(line);
     }
-    std::string sp;
-    for (size_t c = 0; c < p_.comps.size(); ++c)
-      sp += (c ? " x " : "") + p_.comps[c].name + "(" + std::to_string(p_.comps[c].size()) + ")";
+    std::string sp, constants;
+    for (size_t c = 0; c < p_.comps.size(); ++c) {
+      if (!named_[c]) {
+        constants += (constants.empty() ? "" : ", ") + p_.comps[c].name;
+        continue;
+      }
+      sp += (sp.empty() ? "" : " x ") + p_.comps[c].name + "(" + std::to_string(p_.comps[c].size()) + ")";
+    }
     st.notes.push_back("interactive state IS = " + sp + " = " + std::to_string(num_states_) + " states" +
                        (p_.model_comp >= 0 ? " (the model M_j is latent)" : ""));
+    if (!constants.empty()) st.notes.push_back("constant factors (one value, left out of the names): " + constants);
     std::string obs;
-    for (size_t o = 0; o < p_.observations.size(); ++o)
-      obs += (o ? " x " : "") + p_.observations[o].name + (p_.observations[o].noise ? " (noisy)" : " (exact)");
+    for (size_t o = 0; o < p_.observations.size(); ++o) {
+      if (!obs_named_[o]) continue;
+      obs += (obs.empty() ? "" : " x ") + p_.observations[o].name + (p_.observations[o].noise ? " (noisy)" : " (exact)");
+    }
     st.notes.push_back("observation Z = " + (obs.empty() ? std::string("none") : obs) + " = " +
                        std::to_string(num_obs_) + " observations");
     for (const auto& r : p_.rewards) st.notes.push_back(std::string(r.sign < 0 ? "cost '" : "reward '") + r.name + "'");
@@ -488,6 +514,7 @@ class Lowerer {
   const Program& p_;
   diag::Sink& sink_;
   std::vector<int> stride_, obs_stride_;
+  std::vector<bool> named_, obs_named_;  ///< components that appear in names and the structure
   int num_states_ = 1, num_obs_ = 1;
   std::vector<Acc> acc_, obs_acc_;
   std::vector<std::vector<std::pair<int, double>>> dists_, obs_dists_;

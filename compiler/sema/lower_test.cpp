@@ -522,5 +522,34 @@ TEST(Semantics, LatentModelsAndNoisyObservations) {
   EXPECT_EQ(m->structure->observation_factors[0].name, "seen");
 }
 
+TEST(Semantics, ConstantFactorsLeaveNamesAndStructure) {
+  // A factor whose size parameter collapses it to one value is a constant: the same IR (names
+  // and matrices) as the model without it, and no entry in the structure.
+  std::string text = Replace(kBase, "state level : 0..2 label \"l\"",
+                             "param kinds = 1 in [1, 3]\nstate kind : 0..kinds - 1 label \"k\"\n"
+                             "state level : 0..2 label \"l\"");
+  text = Replace(text, "observe human, level", "observe human, kind, level");
+  text = Replace(text, "start level = 0", "start level = 0\nstart kind = uniform");
+  diag::Sink s0, s1, s2;
+  auto base = LowerText(kBase, s0);
+  auto one = LowerText(text, s1);
+  ASSERT_TRUE(base.ok() && one.ok()) << (one.ok() ? "" : diag::Render(one.error()));
+  EXPECT_EQ(ir::ModelHash(*one), ir::ModelHash(*base));
+  ASSERT_TRUE(one->structure);
+  EXPECT_EQ(one->structure->state_factors.size(), base->structure->state_factors.size());
+  EXPECT_EQ(one->structure->observation_factors.size(), base->structure->observation_factors.size());
+  auto two = LowerText(text, s2, {{"kinds", "2"}});
+  ASSERT_TRUE(two.ok()) << diag::Render(two.error());
+  EXPECT_EQ(two->num_states(), 12);
+  EXPECT_EQ(two->states[0], "up/k0/l0");
+  EXPECT_EQ(two->observations[1], "up/k0/l1");
+  EXPECT_EQ(two->structure->state_factors[1].name, "kind");
+  // A model whose every factor is constant keeps its names.
+  diag::Sink s3;
+  auto lone = LowerText("model one\ndiscount 0.9\nstate x : 0..0\nagent robot { actions go }\nstart x = 0\n", s3);
+  ASSERT_TRUE(lone.ok()) << diag::Render(lone.error());
+  EXPECT_EQ(lone->states, std::vector<std::string>{"x0"});
+}
+
 }  // namespace
 }  // namespace ipomdpc::sema
