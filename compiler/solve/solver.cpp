@@ -4,6 +4,7 @@
 // Each solver family registers its constructors here (one line each).
 #if __has_include("solve/exact/exact_solvers.hpp")
 #include "solve/exact/exact_solvers.hpp"
+#include "solve/exact/mdp.hpp"
 #define IPOMDPC_HAVE_EXACT 1
 #endif
 #if __has_include("solve/point/point_solvers.hpp")
@@ -53,8 +54,12 @@ diag::Expected<std::unique_ptr<Solver>> MakeSolver(const SolverOptions& opts) {
 }
 
 std::string DefaultSolverFor(const ir::Model& m) {
-  // Exact incremental pruning is practical for tens of states; beyond that, point-based.
+  // Exact incremental pruning is practical for tens of states; beyond that, point-based, unless
+  // every observation names the state (an MDP, solved exactly on the states).
   if (m.num_states() <= 64 && m.num_observations() <= 16) return "incprune";
+#ifdef IPOMDPC_HAVE_EXACT
+  if (!exact::NotFullyObservable(m)) return "mdp";
+#endif
   return "sarsop";
 }
 

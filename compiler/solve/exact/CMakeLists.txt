@@ -1,4 +1,5 @@
-# Exact solvers: value iteration over alpha-vector sets (enum, witness, incprune) with LP pruning.
+# Exact solvers: value iteration over alpha-vector sets (enum, witness, incprune) with LP pruning,
+# and value iteration on the states of a fully observable model (mdp).
 # CGAL is confined to one translation unit in its own library (ipomdpc_lp_exact).
 add_library(ipomdpc_lp_exact STATIC cgal_dominance_lp.cpp)
 target_link_libraries(ipomdpc_lp_exact PUBLIC ipomdpc_diag Eigen3::Eigen PRIVATE CGAL::CGAL ipomdpc_warnings)
@@ -13,6 +14,7 @@ add_library(ipomdpc_solve_exact STATIC
   enumeration.cpp
   incremental_pruning.cpp
   witness.cpp
+  mdp.cpp
   exact_solvers.cpp
 )
 target_link_libraries(ipomdpc_solve_exact

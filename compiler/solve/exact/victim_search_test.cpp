@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sema/lower.hpp"
+#include "solve/exact/mdp.hpp"
 #include "solve/solver.hpp"
 
 namespace ipomdpc::solve {
@@ -55,6 +56,71 @@ TEST(VictimSearch, SeizesWhenTheOperatorExploitsAnExhaustedArea) {
     seized = seized || a == seize;
   }
   EXPECT_TRUE(seized);
+}
+
+// --solver mdp on the fully observable models (every factor observed exactly): the same optimal
+// values as incremental pruning at every state and at b0, |A| vectors whose successors are the
+// vectors best at the observed state, and an error for a model with a noisy observation.
+TEST(VictimSearch, MdpSolverMatchesIncrementalPruningOnFullyObservableModels) {
+  struct Case {
+    const char* model;
+    std::vector<sema::Define> defines;
+  };
+  const std::vector<Case> cases = {{"victim_search.ipomdp", {}},
+                                   {"safety_initiative.ipomdp", {{"joystick_accuracy", "1"}}}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.model);
+    diag::Sink sink;
+    sema::LowerOptions lo;
+    lo.defines = c.defines;
+    auto m = sema::LoadIpomdpFile(std::string(IPOMDPC_SOURCE_DIR) + "/models/" + c.model, lo, sink);
+    ASSERT_TRUE(m.ok()) << m.error().message;
+    EXPECT_FALSE(exact::NotFullyObservable(*m));
+    EXPECT_EQ(DefaultSolverFor(*m), "mdp");  // over 16 observations: not incprune by size
+    auto solve = [&](const char* name) {
+      SolverOptions o;
+      o.solver = name;
+      o.lp = "dense";
+      auto s = MakeSolver(o);
+      EXPECT_TRUE(s.ok());
+      StopControl stop(120.0);
+      auto r = (**s)(*m, stop);
+      EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+      EXPECT_TRUE(r->stats.converged);
+      return std::move(r->value_function);
+    };
+    const ValueFunction mdp = solve("mdp"), ip = solve("incprune");
+    ASSERT_TRUE(mdp.closed);
+    ASSERT_EQ(static_cast<int>(mdp.vectors.size()), m->num_actions());
+    EXPECT_NEAR(mdp.ValueAt(m->start), ip.ValueAt(m->start), 1e-6);
+    for (int s = 0; s < m->num_states(); ++s) {
+      Eigen::VectorXd b = Eigen::VectorXd::Zero(m->num_states());
+      b[s] = 1.0;
+      EXPECT_NEAR(mdp.ValueAt(b), ip.ValueAt(b), 1e-6) << m->states[s];
+      EXPECT_EQ(mdp.vectors[mdp.BestAt(b)].action, ip.vectors[ip.BestAt(b)].action) << m->states[s];
+    }
+    // After z the plan continues with the vector best at the state z names.
+    for (const AlphaVector& alpha : mdp.vectors)
+      for (int z = 0; z < m->num_observations(); ++z) {
+        if (alpha.successor[z] < 0) continue;
+        Eigen::VectorXd b = Eigen::VectorXd::Zero(m->num_states());
+        for (int s = 0; s < m->num_states(); ++s) b[s] = m->O[alpha.action].coeff(s, z);
+        EXPECT_EQ(alpha.successor[z], mdp.BestAt(b));
+      }
+  }
+  diag::Sink sink;
+  auto noisy = sema::LoadIpomdpFile(std::string(IPOMDPC_SOURCE_DIR) + "/models/safety_initiative.ipomdp", {}, sink);
+  ASSERT_TRUE(noisy.ok());
+  ASSERT_TRUE(exact::NotFullyObservable(*noisy));
+  EXPECT_NE(exact::NotFullyObservable(*noisy)->find("observation '"), std::string::npos);
+  SolverOptions o;
+  o.solver = "mdp";
+  auto s = MakeSolver(o);
+  ASSERT_TRUE(s.ok());
+  StopControl stop;
+  auto r = (**s)(*noisy, stop);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("fully observable"), std::string::npos) << r.error().message;
 }
 
 }  // namespace
