@@ -58,6 +58,24 @@ struct SafetyCalibration {
 };
 SafetyCalibration CalibrateSafety(const std::vector<MissionResult>& runs);
 
+// The combined model (models/search_and_safety.ipomdp, -D distances=4) per 0.2 s control tick,
+// from the tick logs (MissionResult::tick_log, consecutive ticks k, k+1, whoever held the robot):
+// the search numbers as Calibrate's (persist, exploit_gain, explore_loss, frontier_loss and the
+// find rates, per tick; avoiding keeps the operator's search mode, as in the model), and the
+// safety numbers as CalibrateSafety's (command_persist from every tick; approach, approach_clear,
+// drift, drift_clear and retreat_command while following; retreat while avoiding; bump_towards,
+// bump_other, bump_avoid), plus what the robot's own search does near obstacles:
+//   retreat_seize  = P(level up | seized, level < 3)   approach_seize = P(level down | seized, level > 0)
+//   bump_seize     = P(the tick bumps | seized, level 0)
+struct CombinedCalibration {
+  Calibration search;
+  SafetyCalibration safety;
+  double retreat_seize = 0, approach_seize = 0, bump_avoid = 0;
+  long ticks = 0;
+  std::vector<std::string> Defines() const;
+};
+CombinedCalibration CalibrateCombined(const std::vector<MissionResult>& runs, int levels = 10);
+
 /// Steers away at random (probability p per tick) when something is within the levels (< 3):
 /// the exploration policy whose logs show what steering away does.
 std::unique_ptr<SafetyPolicy> MakeRandomAvoidPolicy(uint64_t seed, double p = 0.5);

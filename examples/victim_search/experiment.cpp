@@ -18,8 +18,10 @@ ExperimentResults RunExperiment(const ExperimentConfig& config) {
       std::unique_ptr<Policy> policy = config.conditions[c].make_policy();
       std::unique_ptr<SafetyPolicy> safety =
           config.conditions[c].make_safety ? config.conditions[c].make_safety() : nullptr;
+      std::unique_ptr<CombinedPolicy> combined =
+          config.conditions[c].make_combined ? config.conditions[c].make_combined() : nullptr;
       out.results[o][c][r] = RunMission(config.mission, config.operators[o], *policy,
-                                        RunSeed(config.seed, static_cast<int>(r)), {}, safety.get());
+                                        RunSeed(config.seed, static_cast<int>(r)), {}, safety.get(), combined.get());
     }
   };
   const int threads = std::max(1, config.threads);

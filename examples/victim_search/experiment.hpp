@@ -19,6 +19,8 @@ struct Condition {
   std::function<std::unique_ptr<Policy>()> make_policy;
   /// The safety initiative beside the search policy (empty: none).
   std::function<std::unique_ptr<SafetyPolicy>()> make_safety = {};
+  /// One policy for both initiatives, instead of make_policy and make_safety (empty: none).
+  std::function<std::unique_ptr<CombinedPolicy>()> make_combined = {};
 };
 
 struct ExperimentConfig {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "calibration.hpp"
+#include "combined.hpp"
 #include "experiment.hpp"
 #include "policy_registry.hpp"
 #include "report.hpp"
@@ -24,7 +25,8 @@ int main(int argc, char** argv) {
   std::string out_dir = "build/victim_search_results";
   std::string policy_name = "paper";
   std::vector<std::string> compare;
-  bool no_plots = false, list = false, quiet = false, calibrate = false, sweep = false, safety = false;
+  bool no_plots = false, list = false, quiet = false, calibrate = false, sweep = false, safety = false,
+       combined = false;
   int picture_operator = 0, picture_run = 0;
   config.threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
   app.add_option("--runs", config.runs, "Monte Carlo runs per operator and condition")
@@ -51,6 +53,9 @@ int main(int argc, char** argv) {
       "--safety", safety,
       "also run the mixed-initiative policy with the safety initiative (models/safety_initiative.ipomdp) "
       "as one more condition, and report collisions");
+  app.add_flag("--combined", combined,
+               "also run both initiatives from one policy (models/search_and_safety.ipomdp, compiled at build "
+               "time) as one more condition, beside the two separate policies (implies --safety)");
   app.add_flag("--list-policies", list, "list the compiled policies and exit");
   app.add_flag("-q,--quiet", quiet, "no progress on stderr");
   app.add_flag("--calibrate", calibrate,
@@ -109,6 +114,16 @@ int main(int argc, char** argv) {
     std::string safety_flags;
     for (const std::string& d : sc.Defines()) safety_flags += (safety_flags.empty() ? "" : " ") + d;
     fmt::print("{}\n", safety_flags);
+    // The combined model (models/search_and_safety.ipomdp), per tick, from all three conditions.
+    std::vector<MissionResult> every;
+    for (const auto& op : results.results)
+      for (const auto& cell : op) every.insert(every.end(), cell.begin(), cell.end());
+    const CombinedCalibration cc = CalibrateCombined(every);
+    fmt::print(stderr, "combined calibration: {} tick pairs; exploit {}, explore {}, seize {}\n", cc.ticks,
+               cc.search.steps_exploit, cc.search.steps_explore, cc.search.steps_seize);
+    std::string combined_flags;
+    for (const std::string& d : cc.Defines()) combined_flags += (combined_flags.empty() ? "" : " ") + d;
+    fmt::print("{}\n", combined_flags);
     return 0;
   }
   std::vector<std::string> names{policy_name};
@@ -137,11 +152,15 @@ int main(int argc, char** argv) {
                                                                  : "mi:" + name,
                                  p->make});
   }
-  if (safety) {
+  if (safety || combined) {
     const PolicyChoice* p = FindPolicy(names.front());
     config.conditions.push_back(
         {"teleop+safety", [] { return std::make_unique<AlwaysFollow>(); }, [] { return MakeCompiledSafetyPolicy(); }});
     config.conditions.push_back({"mi+safety", p->make, [] { return MakeCompiledSafetyPolicy(); }});
+  }
+  if (combined) {
+    config.conditions.push_back({"combined", [] { return std::make_unique<AlwaysFollow>(); }, {},
+                                 [] { return MakeCompiledCombinedPolicy(); }});
   }
   if (picture_run >= config.runs) picture_run = 0;
 
@@ -152,7 +171,7 @@ int main(int argc, char** argv) {
   const ExperimentResults results = RunExperiment(config);
   const std::vector<OperatorTest> tests = TestVictimsFound(config, results);
   std::string table = FormatTable(config, results, tests);
-  if (safety) {
+  if (safety || combined) {
     table +=
         "\nCollisions (ticks bumping into an obstacle; 'operator' while the operator held the robot, where the safety "
         "initiative acts) and safety takeovers per run:\n";

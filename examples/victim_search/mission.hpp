@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "combined.hpp"
 #include "estimators.hpp"
 #include "frontier_explorer.hpp"
 #include "operators.hpp"
@@ -57,6 +58,16 @@ struct SafetyRecord {
   bool bumped;
 };
 
+/// Every tick (recorded with record_trajectory): what the combined model would observe (the search
+/// part with S_v = a victim found in the previous tick), what the robot did and whether it bumped.
+/// The combined model's calibration reads these (calibration.hpp).
+struct TickRecord {
+  long tick;
+  CombinedObservation z;
+  CombinedAction action;
+  bool bumped;
+};
+
 struct MissionResult {
   uint64_t seed = 0;
   std::vector<double> find_times;  // seconds, in order of finding
@@ -66,12 +77,13 @@ struct MissionResult {
   int decisions = 0;
   int bumps = 0;          // ticks on which the robot ran into an obstacle
   int operator_bumps = 0;  // of them, while the operator held the initiative (safety may steer)
-  int avoidances = 0;     // safety initiative: follow -> avoid switches (with a safety policy)
+  int avoidances = 0;     // safety initiative: switches to avoid (with a safety or a combined policy)
   double avoid_time = 0;  // seconds spent avoiding
   int victims = 0;
   std::vector<TrajectoryPoint> trajectory;   // when recorded
   std::vector<DecisionRecord> decision_log;  // when recorded
   std::vector<SafetyRecord> safety_log;      // when recorded
+  std::vector<TickRecord> tick_log;          // when recorded
   int found() const { return static_cast<int>(find_times.size()); }
 };
 
@@ -79,8 +91,11 @@ struct MissionResult {
 using DecisionHook = std::function<void(const DecisionRecord&)>;
 
 /// `safety` (optional): the low-level safety initiative, consulted every tick the robot follows.
+/// `combined` (optional): one policy for both initiatives, consulted every tick instead of
+/// `policy` and `safety` (Mission::set_combined).
 MissionResult RunMission(const MissionConfig& config, OperatorKind kind, Policy& policy, uint64_t seed,
-                         const DecisionHook& hook = {}, SafetyPolicy* safety = nullptr);
+                         const DecisionHook& hook = {}, SafetyPolicy* safety = nullptr,
+                         CombinedPolicy* combined = nullptr);
 
 /// The lower-level loop for callers that bring their own world and operator (tests, terminal).
 class Mission {
@@ -101,9 +116,21 @@ class Mission {
   /// Adds the safety initiative (reset here); null removes it.
   void set_safety(SafetyPolicy* safety);
   bool avoiding() const { return avoiding_; }
+  /// Both initiatives from one policy, every tick (reset here); the search policy and the safety
+  /// initiative are then not consulted. Null removes it.
+  void set_combined(CombinedPolicy* combined);
 
  private:
   void Sense();
+  CombinedObservation Observe(DriveCommand human) const;
+  /// This tick's decisions: who drives (seizing_) and whether to steer away (the return value).
+  /// DecideSeparate reads the safety part of tick_z when the safety initiative needs it.
+  bool DecideSeparate(DriveCommand human, CombinedObservation& tick_z);
+  bool DecideCombined(const CombinedObservation& tick_z);
+  /// Who drives: the robot's search (a new seizure resets the explorer and counts) or not.
+  void TakeSearch(bool seize, bool new_seizure);
+  /// A decision tick of Algorithm 1's period: the decision count and log, the hook.
+  void Decided(const DecisionRecord& d);
   MissionConfig config_;
   const World& world_;
   Operator& op_;
@@ -119,11 +146,15 @@ class Mission {
   int ticks_per_decision_ = 1;
   bool seizing_ = false;
   bool found_since_decision_ = false;
+  bool found_since_tick_ = false;
   bool bumped_ = false;
   DecisionRecord last_{};
   MissionResult result_;
   DecisionHook hook_;
   SafetyPolicy* safety_ = nullptr;
+  CombinedPolicy* combined_ = nullptr;
+  bool search_held_ = false;   ///< combined policy: the robot holds the search (decided at Algorithm 1's ticks)
+  bool resume_search_ = false;  ///< combined policy: steering away interrupted the robot's search
   bool avoiding_ = false;
 };
 

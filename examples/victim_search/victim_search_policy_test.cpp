@@ -4,6 +4,7 @@
 // iteration of the same model gives.
 #include <gtest/gtest.h>
 
+#include "combined.hpp"
 #include "mission.hpp"
 #include "policy_registry.hpp"
 #include "safety.hpp"
@@ -177,6 +178,67 @@ TEST(SafetyInitiative, PreventsTheOperatorsCollisionsWithoutStoppingTheExpert) {
   EXPECT_GT(bumps[0], 30);  // the novice drives into rubble (62 times per 600 s in the experiment)
   EXPECT_LT(bumps[1], bumps[0] / 5) << bumps[0] << " without, " << bumps[1] << " with";
   EXPECT_GE(expert_found[1], expert_found[0] - 2) << expert_found[0] << " without";  // 3 x 200 s
+}
+
+// The combined policy (models/search_and_safety.ipomdp, --solver mdp): memoryless, so every
+// decision depends only on the observation; the search part as the search policy (seize an
+// exploiting operator once the area is half seen, follow an explorer), the safety part as the
+// safety policy (steer away when the command heads into an obstacle within 0.25 m, or at contact
+// unless it leads away).
+TEST(CombinedPolicy, SeizesTheSearchAndAvoidsObstaclesFromOneTable) {
+  std::unique_ptr<CombinedPolicy> p = MakeCompiledCombinedPolicy();
+  using D = DriveDirection;
+  using B = ObstacleBearing;
+  using H = HumanAction;
+  const auto decide = [&](H h, int s_e, D d, B b, int level) {
+    CombinedObservation z;
+    z.search = {s_e, false, h};
+    z.safety = {d, b, level};
+    return p->Decide(z);
+  };
+  const CombinedAction follow = CombinedAction::kFollow, seize = CombinedAction::kSeize,
+                       avoid = CombinedAction::kAvoid;
+  for (int s_e = 0; s_e < 10; ++s_e) {
+    EXPECT_EQ(decide(H::kExplore, s_e, D::kForward, B::kAhead, 3), follow) << s_e;
+    EXPECT_EQ(decide(H::kExploit, s_e, D::kLeft, B::kAhead, 3), s_e >= 5 ? seize : follow) << s_e;
+  }
+  EXPECT_EQ(decide(H::kExplore, 2, D::kForward, B::kAhead, 1), avoid);  // driving at rubble within 0.25 m
+  EXPECT_EQ(decide(H::kExplore, 2, D::kLeft, B::kAhead, 0), avoid);     // in contact
+  EXPECT_EQ(decide(H::kExplore, 2, D::kForward, B::kLeftSide, 1), follow);  // passing along a wall
+  EXPECT_EQ(decide(H::kExplore, 2, D::kBackward, B::kAhead, 0), follow);    // already backing off
+  EXPECT_EQ(decide(H::kExplore, 2, D::kForward, B::kBehind, 1), follow);    // driving away
+  // An observation sequence the model calls impossible (S_e up by 7 in a tick) changes nothing.
+  p->Reset();
+  EXPECT_EQ(decide(H::kExploit, 0, D::kLeft, B::kAhead, 3), follow);
+  EXPECT_EQ(decide(H::kExploit, 7, D::kLeft, B::kAhead, 3), seize);
+  EXPECT_EQ(decide(H::kExploit, 7, D::kForward, B::kAhead, 1), seize);  // the search's own driving steers away too
+}
+
+TEST(CombinedPolicy, InMissionsPreventsCollisionsAndKeepsTheExpertsVictims) {
+  MissionConfig m;
+  m.mission_time = 200;
+  int bumps[2] = {0, 0}, operator_bumps[2] = {0, 0}, expert_found[2] = {0, 0}, novice_found[2] = {0, 0};
+  for (int with = 0; with < 2; ++with) {
+    for (uint64_t seed = 5000; seed < 5003; ++seed) {
+      AlwaysFollow teleoperation;
+      std::unique_ptr<CombinedPolicy> combined = with ? MakeCompiledCombinedPolicy() : nullptr;
+      const MissionResult novice = RunMission(m, OperatorKind::kNovice, teleoperation, seed, {}, nullptr, combined.get());
+      bumps[with] += novice.bumps;
+      operator_bumps[with] += novice.operator_bumps;
+      novice_found[with] += novice.found();
+      MissionConfig whole = m;  // the expert over a whole mission: slower with the robot's takeovers, not fewer
+      whole.mission_time = 600;
+      expert_found[with] +=
+          RunMission(whole, OperatorKind::kExpert, teleoperation, seed, {}, nullptr, combined.get()).found();
+    }
+  }
+  // The novice drives into rubble; with the combined policy it bumps only while the robot's own
+  // search drives (the frontier explorer is not under the safety initiative).
+  EXPECT_GT(bumps[0], 30);
+  EXPECT_LT(operator_bumps[1], operator_bumps[0] / 5) << operator_bumps[0] << " without, " << operator_bumps[1] << " with";
+  EXPECT_LT(bumps[1], bumps[0]) << bumps[0] << " without, " << bumps[1] << " with";
+  EXPECT_GE(expert_found[1], expert_found[0] - 1) << expert_found[0] << " without, " << expert_found[1] << " with";
+  EXPECT_GE(novice_found[1], novice_found[0]) << novice_found[0] << " without, " << novice_found[1] << " with";
 }
 
 }  // namespace
