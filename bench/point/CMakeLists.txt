@@ -1,7 +1,9 @@
 # Point-based solver benchmarks (docs/point-solvers.md): bounds over time, time to a 1% gap,
 # peak memory; side by side with SARSOP's pomdpsol when SARSOP_POMDPSOL is set (run_bench.sh).
+# point_bench also reads .ipomdp models with -D parameters (bench/structured/run.sh).
 add_executable(point_bench point_bench.cpp)
-target_link_libraries(point_bench PRIVATE ipomdpc_solve ipomdpc_parse_cassandra nlohmann_json::nlohmann_json ipomdpc_warnings)
+target_link_libraries(point_bench PRIVATE ipomdpc_solve ipomdpc_parse_cassandra ipomdpc_sema nlohmann_json::nlohmann_json
+                      ipomdpc_warnings)
 
 # gen_rocksample.py against zmdp's RockSample_4_4.pomdp (model hash) and SARSOP's RockSample_7_8
 # sensor figures (check_gen_rocksample.sh).

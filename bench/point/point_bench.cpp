@@ -1,24 +1,34 @@
-// point_bench MODEL.pomdp SOLVER SECONDS [PRECISION]
-// Runs one point-based solver on one model for SECONDS of *CPU time* of this process (or until
-// the gap at b0 is below PRECISION, default 1e-3) and prints one JSON line: the bounds at b0
-// after 1, 10 and 60 CPU seconds (the last values reported before each mark), the CPU time at
-// which the gap first fell below 1% of |upper| (null if never), the final bounds, the number of
-// vectors and the peak resident memory of the process (VmHWM), plus the model load time.
+// point_bench MODEL SOLVER SECONDS [PRECISION] [-D NAME=VALUE ...]
+// Runs one point-based solver on one model (.pomdp/.POMDP, or .ipomdp with -D parameters) for
+// SECONDS of *CPU time* of this process (or until the gap at b0 is below PRECISION, default
+// 1e-3) and prints one JSON line: the bounds at b0 after 1, 10 and 60 CPU seconds (the last
+// values reported before each mark), the CPU time at which the gap first fell below 5% and 1% of
+// |upper| (null if never), the final bounds, the number of vectors and the peak resident memory
+// of the process (VmHWM), plus the model's size and load time (CPU) and the memory after loading.
 // CPU time, not wall time, because the benchmark machine is shared: on a loaded 2-core machine
 // the wall clock says little about the solver (set POINT_BENCH_WALL=1 for wall-clock marks; with
 // more than one thread, POINT_BENCH_THREADS, the CPU time counts every thread).
+// POINT_BENCH_TRACE=FILE writes the bounds over time (CPU seconds, lower, upper; one line per
+// reported trial, thinned to about 20 lines per tenfold of time). POINT_BENCH_STOP_GAP=R stops
+// once the gap is at most R |upper| (e.g. 0.01: the run ends at the 1% mark).
+// POINT_BENCH_MAX_RSS_MIB=M stops the solver (as Ctrl-C would) after the first trial that leaves
+// the process above M MiB resident ("stopped_by": "memory"; the JSON says when).
 
 #include <time.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "parse/cassandra/parser.hpp"
+#include "sema/lower.hpp"
 #include "solve/solver.hpp"
 #include "solve/stop.hpp"
 
@@ -28,53 +38,130 @@ double CpuSeconds() {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
-long PeakRssKiB() {
+long StatusKiB(const char* key) {
   std::ifstream f("/proc/self/status");
   std::string line;
+  const std::string k = key;
   while (std::getline(f, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+    if (line.rfind(k, 0) == 0) return std::stol(line.substr(k.size()));
   return -1;
+}
+long PeakRssKiB() { return StatusKiB("VmHWM:"); }
+// Resident memory now, from /proc/self/statm (cheaper than /proc/self/status: once per trial).
+double RssMiB() {
+  std::ifstream f("/proc/self/statm");
+  long size = 0, resident = 0;
+  f >> size >> resident;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A .POMDP file as it is, an .ipomdp file lowered with the -D parameters and validated.
+ipomdpc::diag::Expected<ipomdpc::ir::Model> LoadModel(const std::string& path,
+                                                      const std::vector<ipomdpc::sema::Define>& defines) {
+  using namespace ipomdpc;
+  diag::Sink sink;
+  if (!EndsWith(path, ".ipomdp")) return parse::ParseCassandraFile(path, {}, sink);
+  sema::LowerOptions l;
+  l.defines = defines;
+  auto model = sema::LoadIpomdpFile(path, l, sink);
+  if (!model) return model;
+  diag::Sink vsink;
+  if (!ir::Validate(*model, ir::ValidateOptions{}, vsink)) return diag::Error("'" + path + "' failed validation");
+  return model;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ipomdpc;
-  if (argc < 4) {
-    std::fprintf(stderr, "usage: point_bench MODEL SOLVER SECONDS [PRECISION]\n");
+  std::vector<std::string> args;
+  std::vector<sema::Define> defines;
+  nlohmann::json params = nlohmann::json::object();
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "-D" && i + 1 < argc) a = "-D" + std::string(argv[++i]);
+    if (a.rfind("-D", 0) != 0) {
+      args.push_back(a);
+      continue;
+    }
+    auto d = sema::ParseDefine(a.substr(2));
+    if (!d) {
+      std::fprintf(stderr, "point_bench: %s\n", d.error().message.c_str());
+      return 2;
+    }
+    params[d->name] = d->value;
+    defines.push_back(*d);
+  }
+  if (args.size() < 3) {
+    std::fprintf(stderr, "usage: point_bench MODEL SOLVER SECONDS [PRECISION] [-D NAME=VALUE ...]\n");
     return 2;
   }
-  std::string path = argv[1];
+  std::string path = args[0];
   solve::SolverOptions opts;
-  opts.solver = argv[2];
-  const double budget = std::stod(argv[3]);
+  opts.solver = args[1];
+  const double budget = std::stod(args[2]);
   const bool wall = std::getenv("POINT_BENCH_WALL") != nullptr;
   // The wall-clock limit is a safety net; the CPU budget stops the solver (as Ctrl-C would).
   opts.time_limit = wall ? budget : 20 * budget + 10;
-  opts.precision = argc > 4 ? std::stod(argv[4]) : 1e-3;
+  opts.precision = args.size() > 3 ? std::stod(args[3]) : 1e-3;
+  const char* stop_gap_env = std::getenv("POINT_BENCH_STOP_GAP");
+  const double stop_gap = stop_gap_env ? std::stod(stop_gap_env) : -1.0;
+  const char* max_rss_env = std::getenv("POINT_BENCH_MAX_RSS_MIB");
+  const double max_rss = max_rss_env ? std::stod(max_rss_env) : -1.0;
+  std::optional<double> memory_stop;  // CPU (or wall) seconds at which the memory cap stopped the run
+  bool gap_stop = false;
+  std::unique_ptr<std::ofstream> trace;
+  if (const char* t = std::getenv("POINT_BENCH_TRACE")) {
+    trace = std::make_unique<std::ofstream>(t);
+    *trace << "# cpu_seconds lower upper\n";
+  }
   opts.progress = std::getenv("POINT_BENCH_PROGRESS") != nullptr;
   if (const char* t = std::getenv("POINT_BENCH_THREADS")) opts.threads = std::atoi(t);  // default: every core
+  const double load_cpu0 = CpuSeconds();
   solve::StopControl load_clock;
-  diag::Sink sink;
-  auto model = parse::ParseCassandraFile(path, {}, sink);
+  auto model = LoadModel(path, defines);
   if (!model) {
     std::fprintf(stderr, "point_bench: cannot load %s: %s\n", path.c_str(), model.error().message.c_str());
     return 1;
   }
-  double load_seconds = load_clock.Elapsed();
+  const double load_seconds = load_clock.Elapsed(), load_cpu = CpuSeconds() - load_cpu0;
+  const long rss_loaded = StatusKiB("VmRSS:"), peak_loaded = PeakRssKiB();
   const double marks[] = {1, 10, 60};
   std::optional<std::pair<double, double>> at_mark[3];
   std::pair<double, double> last{NAN, NAN};
-  std::optional<double> time_to_1pct;
+  std::optional<double> time_to_1pct, time_to_5pct, first_report;
   double cpu0 = 0;
-  double last_t = 0;
+  double last_t = 0, next_trace = 0;
+  int reports = 0;
   opts.observer = [&](double wall_t, double lo, double up) {
     double t = wall ? wall_t : CpuSeconds() - cpu0;
     last_t = t;
+    ++reports;
+    if (!first_report) first_report = t;
     if (!wall && t >= budget) solve::StopControl::Interrupt();
     for (int i = 0; i < 3; ++i)
       if (t <= marks[i]) at_mark[i] = std::make_pair(lo, up);
     last = {lo, up};
-    if (!time_to_1pct && up - lo <= 0.01 * std::abs(up)) time_to_1pct = t;
+    const double gap = up - lo;
+    if (!time_to_1pct && gap <= 0.01 * std::abs(up)) time_to_1pct = t;
+    if (!time_to_5pct && gap <= 0.05 * std::abs(up)) time_to_5pct = t;
+    if (stop_gap >= 0 && gap <= stop_gap * std::abs(up)) {
+      gap_stop = true;
+      solve::StopControl::Interrupt();
+    }
+    if (max_rss > 0 && !memory_stop && RssMiB() > max_rss) {
+      memory_stop = t;
+      solve::StopControl::Interrupt();
+    }
+    if (trace && t >= next_trace) {
+      char line[96];
+      std::snprintf(line, sizeof line, "%.3f %.6f %.6f\n", t, lo, up);
+      *trace << line;
+      next_trace = std::max(t * 1.12, t + 0.01);  // ~20 lines per tenfold of time
+    }
   };
   auto solver = solve::MakeSolver(opts);
   if (!solver) {
@@ -88,11 +175,27 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "point_bench: %s\n", res.error().message.c_str());
     return 1;
   }
+  if (trace) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%.3f %.6f %.6f\n", last_t, *res->stats.lower, *res->stats.upper);
+    *trace << line;
+  }
   nlohmann::json j;
   j["model"] = path.substr(path.find_last_of('/') + 1);
+  if (!defines.empty()) j["params"] = params;
   j["states"] = model->num_states();
+  j["actions"] = model->num_actions();
+  j["observations"] = model->num_observations();
+  j["nonzeros_T"] = model->TransitionNonzeros();
+  j["nonzeros_O"] = model->ObservationNonzeros();
+  j["model_mib"] = static_cast<double>(model->MemoryBytes()) / (1 << 20);
   j["solver"] = opts.solver;
   j["load_seconds"] = load_seconds;
+  j["load_cpu_seconds"] = load_cpu;
+  j["rss_after_load_mib"] = rss_loaded / 1024.0;
+  j["peak_rss_load_mib"] = peak_loaded / 1024.0;
+  j["first_report_seconds"] = first_report ? nlohmann::json(*first_report) : nlohmann::json(nullptr);
+  j["reports"] = reports;
   for (int i = 0; i < 3; ++i) {
     std::string k = "bounds_at_" + std::to_string(static_cast<int>(marks[i])) + "s";
     if (at_mark[i] && last_t >= marks[i])
@@ -100,8 +203,11 @@ int main(int argc, char** argv) {
     else
       j[k] = nullptr;
   }
+  j["time_to_5pct_gap"] = time_to_5pct ? nlohmann::json(*time_to_5pct) : nlohmann::json(nullptr);
   j["time_to_1pct_gap"] = time_to_1pct ? nlohmann::json(*time_to_1pct) : nlohmann::json(nullptr);
   j["seconds"] = last_t;
+  j["stopped_by"] = memory_stop ? "memory" : gap_stop ? "gap" : last_t >= budget ? "budget" : "solver";
+  if (max_rss > 0) j["max_rss_mib"] = max_rss;
   j["clock"] = wall ? "wall" : "cpu";
   j["wall_seconds"] = res->stats.seconds;
   j["lower"] = *res->stats.lower;
