@@ -27,10 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "parse/cassandra/parser.hpp"
-#include "sema/lower.hpp"
+#include "core/stop.hpp"
+#include "pipeline/load.hpp"
 #include "solve/solver.hpp"
-#include "solve/stop.hpp"
 
 namespace {
 double CpuSeconds() {
@@ -55,30 +54,12 @@ double RssMiB() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
 }
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-// A .POMDP file as it is, an .ipomdp file lowered with the -D parameters and validated.
-ipomdpc::diag::Expected<ipomdpc::ir::Model> LoadModel(const std::string& path,
-                                                      const std::vector<ipomdpc::sema::Define>& defines) {
-  using namespace ipomdpc;
-  diag::Sink sink;
-  if (!EndsWith(path, ".ipomdp")) return parse::ParseCassandraFile(path, {}, sink);
-  sema::LowerOptions l;
-  l.defines = defines;
-  auto model = sema::LoadIpomdpFile(path, l, sink);
-  if (!model) return model;
-  diag::Sink vsink;
-  if (!ir::Validate(*model, ir::ValidateOptions{}, vsink)) return diag::Error("'" + path + "' failed validation");
-  return model;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ipomdpc;
   std::vector<std::string> args;
-  std::vector<sema::Define> defines;
+  pipeline::LoadOptions load;  // .ipomdp models take the -D parameters
   nlohmann::json params = nlohmann::json::object();
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -87,13 +68,13 @@ int main(int argc, char** argv) {
       args.push_back(a);
       continue;
     }
-    auto d = sema::ParseDefine(a.substr(2));
-    if (!d) {
-      std::fprintf(stderr, "point_bench: %s\n", d.error().message.c_str());
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 2) {
+      std::fprintf(stderr, "point_bench: -D takes NAME=VALUE, not '%s'\n", a.c_str() + 2);
       return 2;
     }
-    params[d->name] = d->value;
-    defines.push_back(*d);
+    params[a.substr(2, eq - 2)] = a.substr(eq + 1);
+    load.defines.emplace_back(a.substr(2, eq - 2), a.substr(eq + 1));
   }
   if (args.size() < 3) {
     std::fprintf(stderr, "usage: point_bench MODEL SOLVER SECONDS [PRECISION] [-D NAME=VALUE ...]\n");
@@ -106,7 +87,7 @@ int main(int argc, char** argv) {
   const bool wall = std::getenv("POINT_BENCH_WALL") != nullptr;
   // The wall-clock limit is a safety net; the CPU budget stops the solver (as Ctrl-C would).
   opts.time_limit = wall ? budget : 20 * budget + 10;
-  opts.precision = args.size() > 3 ? std::stod(args[3]) : 1e-3;
+  opts.point.precision = args.size() > 3 ? std::stod(args[3]) : 1e-3;
   const char* stop_gap_env = std::getenv("POINT_BENCH_STOP_GAP");
   const double stop_gap = stop_gap_env ? std::stod(stop_gap_env) : -1.0;
   const char* max_rss_env = std::getenv("POINT_BENCH_MAX_RSS_MIB");
@@ -121,8 +102,9 @@ int main(int argc, char** argv) {
   opts.progress = std::getenv("POINT_BENCH_PROGRESS") != nullptr;
   if (const char* t = std::getenv("POINT_BENCH_THREADS")) opts.threads = std::atoi(t);  // default: every core
   const double load_cpu0 = CpuSeconds();
-  solve::StopControl load_clock;
-  auto model = LoadModel(path, defines);
+  core::StopControl load_clock;
+  diag::Sink sink;
+  auto model = pipeline::LoadModel(path, load, sink);
   if (!model) {
     std::fprintf(stderr, "point_bench: cannot load %s: %s\n", path.c_str(), model.error().message.c_str());
     return 1;
@@ -136,12 +118,12 @@ int main(int argc, char** argv) {
   double cpu0 = 0;
   double last_t = 0, next_trace = 0;
   int reports = 0;
-  opts.observer = [&](double wall_t, double lo, double up) {
+  opts.point.observer = [&](double wall_t, double lo, double up) {
     double t = wall ? wall_t : CpuSeconds() - cpu0;
     last_t = t;
     ++reports;
     if (!first_report) first_report = t;
-    if (!wall && t >= budget) solve::StopControl::Interrupt();
+    if (!wall && t >= budget) core::StopControl::Interrupt();
     for (int i = 0; i < 3; ++i)
       if (t <= marks[i]) at_mark[i] = std::make_pair(lo, up);
     last = {lo, up};
@@ -150,11 +132,11 @@ int main(int argc, char** argv) {
     if (!time_to_5pct && gap <= 0.05 * std::abs(up)) time_to_5pct = t;
     if (stop_gap >= 0 && gap <= stop_gap * std::abs(up)) {
       gap_stop = true;
-      solve::StopControl::Interrupt();
+      core::StopControl::Interrupt();
     }
     if (max_rss > 0 && !memory_stop && RssMiB() > max_rss) {
       memory_stop = t;
-      solve::StopControl::Interrupt();
+      core::StopControl::Interrupt();
     }
     if (trace && t >= next_trace) {
       char line[96];
@@ -168,7 +150,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "point_bench: %s\n", solver.error().message.c_str());
     return 2;
   }
-  solve::StopControl stop(opts.time_limit);
+  core::StopControl stop(opts.time_limit);
   cpu0 = CpuSeconds();
   auto res = (**solver)(*model, stop);
   if (!res) {
@@ -182,7 +164,7 @@ int main(int argc, char** argv) {
   }
   nlohmann::json j;
   j["model"] = path.substr(path.find_last_of('/') + 1);
-  if (!defines.empty()) j["params"] = params;
+  if (!load.defines.empty()) j["params"] = params;
   j["states"] = model->num_states();
   j["actions"] = model->num_actions();
   j["observations"] = model->num_observations();

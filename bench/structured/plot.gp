@@ -25,7 +25,7 @@ do for [fmt in "png svg"] {
   set ylabel "MiB"
   set key bottom right
   plot "results.dat" using 1:3 with linespoints pt 7 title "peak resident memory", \
-       3900 with lines dt 2 lw 1.5 lc rgb "red" title "memory cap (3,900 MiB; 30,720 ran without)", \
+       3700 with lines dt 2 lw 1.5 lc rgb "red" title "memory cap of the 102,400 run (3,700 MiB; 30,720 ran without)", \
        "" using 1:($2 * 12 / 1048576) with linespoints pt 2 dt 2 title "T's nonzeros x 12 bytes"
   unset multiplot
 

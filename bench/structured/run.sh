@@ -10,8 +10,8 @@
 #
 # Budgets (CPU seconds of the process): BUDGET_SMALL (default 120) for members up to 5,120 states,
 # BUDGET_LARGE (default 600) above. A run stops early at a 1% gap (POINT_BENCH_STOP_GAP=0.01), and
-# after the first trial that leaves it above MAX_RSS_MIB resident (default 3900: the 4 GiB,
-# less about one trial's growth; POINT_BENCH_MAX_RSS_MIB).
+# after the first trial that leaves it above MAX_RSS_MIB resident (default 3700: the 4 GiB,
+# less one trial's growth at 102,400 states, up to 350 MiB; POINT_BENCH_MAX_RSS_MIB).
 # Threads: POINT_BENCH_THREADS (default 1: on a shared machine the CPU clock of one thread is the
 # figure that means something; a helper thread's spinning would count as CPU time).
 # Outputs (committed): results.jsonl (one point_bench line per member, plus /usr/bin/time's user,
@@ -44,7 +44,7 @@ if [[ -z "${PLOT_ONLY:-}" ]]; then
     load=$(cut -d' ' -f1 /proc/loadavg)
     out=$(mktemp)
     # shellcheck disable=SC2086
-    POINT_BENCH_THREADS=${POINT_BENCH_THREADS:-1} POINT_BENCH_STOP_GAP=0.01 POINT_BENCH_MAX_RSS_MIB=${MAX_RSS_MIB:-3900} \
+    POINT_BENCH_THREADS=${POINT_BENCH_THREADS:-1} POINT_BENCH_STOP_GAP=0.01 POINT_BENCH_MAX_RSS_MIB=${MAX_RSS_MIB:-3700} \
       POINT_BENCH_TRACE="$here/trace_$n.dat" \
       /usr/bin/time -f "%U %S %e %M" -o "$out.time" \
       nice -n 5 "$bench" "$model" sarsop "$budget" 1e-3 ${member[$n]} >"$out" ||

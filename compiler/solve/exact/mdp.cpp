@@ -7,7 +7,6 @@
 #include <limits>
 #include <vector>
 
-#include "solve/progress.hpp"
 
 namespace ipomdpc::solve::exact {
 
@@ -53,7 +52,7 @@ diag::Expected<SolveResult> SolveFullyObservable(const ir::Model& m, const Solve
                        "an exact POMDP solver (--solver incprune)");
   if (!(m.discount < 1.0))
     return diag::Error("model '" + m.name + "' is undiscounted (discount 1): --solver mdp needs a discount below 1");
-  if (opts.epsilon <= 0.0) return diag::Error("--epsilon must be > 0");
+  if (opts.exact.epsilon <= 0.0) return diag::Error("--epsilon must be > 0");
   std::string why;
   const std::vector<std::vector<int>> state_of = ObservedStates(m, &why);
   if (state_of.empty())
@@ -62,7 +61,7 @@ diag::Expected<SolveResult> SolveFullyObservable(const ir::Model& m, const Solve
 
   const int S = m.num_states(), A = m.num_actions(), Z = m.num_observations();
   const double gamma = m.discount;
-  const double threshold = opts.epsilon * (1.0 - gamma) / (2.0 * gamma);
+  const double threshold = opts.exact.epsilon * (1.0 - gamma) / (2.0 * gamma);
   Progress progress(opts.progress);
   SolveResult result;
   SolveStats& st = result.stats;

@@ -5,20 +5,21 @@
 
 #include <gtest/gtest.h>
 
-#include "sema/lower.hpp"
+#include "pipeline/load.hpp"
 #include "solve/exact/mdp.hpp"
 #include "solve/solver.hpp"
+#include "support/models.hpp"
 
 namespace ipomdpc::solve {
 namespace {
 
 TEST(VictimSearch, SeizesWhenTheOperatorExploitsAnExhaustedArea) {
-  diag::Sink sink;
-  auto m = sema::LoadIpomdpFile(std::string(IPOMDPC_SOURCE_DIR) + "/models/victim_search.ipomdp", {}, sink);
-  ASSERT_TRUE(m.ok()) << m.error().message;
+  const ir::Model model = support::LoadModel("victim_search.ipomdp");
+  ASSERT_GT(model.num_states(), 0);
+  const ir::Model* m = &model;
   SolverOptions o;
   o.solver = "incprune";
-  o.lp = "dense";
+  o.exact.lp = "dense";
   auto s = MakeSolver(o);
   ASSERT_TRUE(s.ok());
   StopControl stop(120.0);
@@ -64,23 +65,23 @@ TEST(VictimSearch, SeizesWhenTheOperatorExploitsAnExhaustedArea) {
 TEST(VictimSearch, MdpSolverMatchesIncrementalPruningOnFullyObservableModels) {
   struct Case {
     const char* model;
-    std::vector<sema::Define> defines;
+    std::vector<std::pair<std::string, std::string>> defines;
   };
   const std::vector<Case> cases = {{"victim_search.ipomdp", {}},
                                    {"safety_initiative.ipomdp", {{"joystick_accuracy", "1"}}}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.model);
     diag::Sink sink;
-    sema::LowerOptions lo;
+    pipeline::LoadOptions lo;
     lo.defines = c.defines;
-    auto m = sema::LoadIpomdpFile(std::string(IPOMDPC_SOURCE_DIR) + "/models/" + c.model, lo, sink);
+    auto m = pipeline::LoadModel(support::ModelPath(c.model), lo, sink);
     ASSERT_TRUE(m.ok()) << m.error().message;
     EXPECT_FALSE(exact::NotFullyObservable(*m));
     EXPECT_EQ(DefaultSolverFor(*m), "mdp");  // over 16 observations: not incprune by size
     auto solve = [&](const char* name) {
       SolverOptions o;
       o.solver = name;
-      o.lp = "dense";
+      o.exact.lp = "dense";
       auto s = MakeSolver(o);
       EXPECT_TRUE(s.ok());
       StopControl stop(120.0);
@@ -108,9 +109,8 @@ TEST(VictimSearch, MdpSolverMatchesIncrementalPruningOnFullyObservableModels) {
         EXPECT_EQ(alpha.successor[z], mdp.BestAt(b));
       }
   }
-  diag::Sink sink;
-  auto noisy = sema::LoadIpomdpFile(std::string(IPOMDPC_SOURCE_DIR) + "/models/safety_initiative.ipomdp", {}, sink);
-  ASSERT_TRUE(noisy.ok());
+  const ir::Model noisy_model = support::LoadModel("safety_initiative.ipomdp");
+  const ir::Model* noisy = &noisy_model;
   ASSERT_TRUE(exact::NotFullyObservable(*noisy));
   EXPECT_NE(exact::NotFullyObservable(*noisy)->find("observation '"), std::string::npos);
   SolverOptions o;

@@ -1,9 +1,14 @@
 #pragma once
 // Small helpers shared by the point-based solvers.
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <string>
+#include <utility>
 
+#include "core/random.hpp"
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
 #include "solve/solver.hpp"
@@ -16,32 +21,39 @@ int PointThreads(const SolverOptions& opts);
 /// An error when the model does not suit the point-based solvers (discount must be < 1).
 std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m);
 
-/// The precision a trial aims at: a fraction of the current gap at b0, never below the target
-/// precision. Trials for the full precision from the start go ~log(gap/precision)/log(1/gamma)
-/// levels deep, and their cost grows with the square of the depth (every node on the path
-/// rescans the vectors and points added since the last trial); shallow trials first close the
-/// gap near b0 quickly. Trials alternate between fractions (shallow trials tighten the upper
-/// bound, deeper ones the lower); env IPOMDPC_TRIAL_RATIO="r1,r2,..." overrides them.
-double TrialEpsilon(double gap, double precision, int trial);
+/// The precision a trial aims at: a fraction of the current gap at b0 (o.trial_ratios, in
+/// turn), never below the target precision. Trials for the full precision from the start go
+/// ~log(gap/precision)/log(1/gamma) levels deep, and their cost grows with the square of the
+/// depth (every node on the path rescans the vectors and points added since the last trial);
+/// shallow trials first close the gap near b0 quickly. Alternating fractions: shallow trials
+/// tighten the upper bound, deeper ones the lower.
+double TrialEpsilon(double gap, const PointOptions& o, int trial);
 
-/// A small deterministic generator (SplitMix64): the same stream on every platform and library,
-/// unlike std::uniform_real_distribution.
-class Rng {
+/// The solvers' stopping test under a time limit: at the limit or Ctrl-C, or when less time is
+/// left than the stages after the solver need for the vectors found so far
+/// (PointOptions::finish_seconds; the stats then say timed_out).
+class FinishReserve {
  public:
-  explicit Rng(uint64_t seed) : s_(seed) {}
-  uint64_t Next() {
-    uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  /// Uniform in [0, n).
-  int Below(int n) { return static_cast<int>(Uniform() * n); }
+  explicit FinishReserve(std::function<double(int64_t)> seconds) : seconds_(std::move(seconds)) {}
+  bool OutOfTime(const StopControl& stop, size_t vectors);
+  /// OutOfTime stopped the solver for the reserve (before the limit itself).
+  bool hit() const { return hit_; }
 
  private:
-  uint64_t s_;
+  std::function<double(int64_t)> seconds_;
+  bool hit_ = false;
 };
+
+/// The end of a point-based run: the lower bound's vectors with the stats at b0 (the bounds,
+/// converged, timed out at the limit or for the reserve, or interrupted; the peak vector count).
+/// `report` writes the final progress line; an interrupt is then said on stderr even without
+/// progress lines.
+SolveResult FinishRun(ValueFunction vf, const std::string& solver, int iterations, bool converged, double lower,
+                      double upper, int64_t peak_vectors, const StopControl& stop, const FinishReserve& finish,
+                      const std::function<void()>& report);
+
+/// The point-based solvers' random generator: core's SplitMix64 (the same stream on every
+/// platform and library, unlike std::uniform_real_distribution).
+using Rng = core::SplitMix64;
 
 }  // namespace ipomdpc::solve::point
