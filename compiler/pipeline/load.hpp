@@ -3,6 +3,7 @@
 // IR, with the dump hook after parsing (--dump=ast, .ipomdp only) and after validation
 // (--dump=ir). The front end is chosen by the extension: `.pomdp`/`.POMDP` (any case) is
 // Cassandra's format, streamed (parse/cassandra: it builds the IR directly and validates it);
+// `.pomdpx` APPL's factored XML (parse/pomdpx: flattened into the same IR, validated);
 // `.ipomdp` our language (parse/ipomdp -> ast::File -> sema: resolve, lower, validate). Either
 // way a row that fails validation points at the source that defined it.
 
