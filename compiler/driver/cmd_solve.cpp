@@ -4,7 +4,8 @@
 // model, then extract, minimize and evaluate exactly (policy/certify.hpp), and reports the value
 // function and the minimized graph's node count and certified value; with --merge-tolerance also
 // the exact value lost by merging. -o writes PREFIX.alpha, PREFIX.pg (pomdp-solve's formats, the
-// solver's own vectors) and PREFIX.json.
+// solver's own vectors) and PREFIX.json; --format sarsop-policy (or -o NAME.policy) writes APPL
+// SARSOP's .policy instead.
 
 #include <fmt/format.h>
 
@@ -23,6 +24,7 @@
 #include "driver/solver_flags.hpp"
 #include "emit/alpha_writer.hpp"
 #include "pipeline/pipeline.hpp"
+#include "policy/sarsop_policy.hpp"
 
 namespace ipomdpc::driver {
 
@@ -33,6 +35,7 @@ struct SolveCommand {
   SolverFlags solver;
   bool json = false;
   std::string output_prefix;
+  std::string output_format = "pomdp-solve";
 };
 
 // Certify's notes on stderr. In text mode the summary's "merge:" line says what the merge note
@@ -45,9 +48,14 @@ void PrintNotes(const SolveCommand& c, const pipeline::Result& r) {
       std::fprintf(stderr, "%s\n", line.c_str());
 }
 
-// -o PREFIX: the solver's own vectors as pomdp-solve's .alpha and .pg, and the JSON summary.
-std::optional<diag::Diagnostic> WriteSolverFiles(const std::string& prefix, const ir::Model& m,
-                                                 const core::SolveResult& r) {
+// -o PREFIX: the solver's own vectors as pomdp-solve's .alpha and .pg, and the JSON summary;
+// with --format sarsop-policy or -o NAME.policy, as SARSOP's .policy.
+std::optional<diag::Diagnostic> WriteSolverFiles(const std::string& prefix, const std::string& format,
+                                                 const ir::Model& m, const core::SolveResult& r) {
+  const bool policy_file = prefix.size() > 7 && prefix.compare(prefix.size() - 7, 7, ".policy") == 0;
+  if (format == "sarsop-policy" || policy_file)
+    return diag::WriteFileAtomically(policy_file ? prefix : prefix + ".policy",
+                                     policy::WriteSarsopPolicy(r.value_function, m));
   const std::pair<std::string, std::string> files[] = {
       {prefix + ".alpha", emit::WriteAlpha(r.value_function, m)},
       {prefix + ".pg", emit::WritePolicyGraph(r.value_function)},
@@ -141,7 +149,7 @@ int Run(SolveCommand& c) {
   PrintNotes(c, *result);
   if (result->ended_after_dump) return kExitOk;
   if (!c.output_prefix.empty())
-    if (auto err = WriteSolverFiles(c.output_prefix, m, result->solved)) return ReportError(*err);
+    if (auto err = WriteSolverFiles(c.output_prefix, c.output_format, m, result->solved)) return ReportError(*err);
   if (c.json)
     PrintJson(c, m, *result);
   else
@@ -156,7 +164,12 @@ void AddSolveCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("solve", "Solve a model and report its value function (alpha vectors, policy graph)");
   AddSolverFlags(cmd, c->solver);
   cmd->add_flag("--json", c->json, "Print the summary as JSON");
-  cmd->add_option("-o,--output", c->output_prefix, "Write PREFIX.alpha, PREFIX.pg and PREFIX.json")->type_name("PREFIX");
+  cmd->add_option("-o,--output", c->output_prefix,
+                  "Write PREFIX.alpha, PREFIX.pg and PREFIX.json (a NAME.policy: SARSOP's .policy)")
+      ->type_name("PREFIX");
+  cmd->add_option("--format", c->output_format, "Files -o writes: pomdp-solve (.alpha/.pg/.json) or sarsop-policy")
+      ->check(CLI::IsMember({"pomdp-solve", "sarsop-policy"}))
+      ->capture_default_str();
   AddModelFlags(cmd, c->model, "model", /*policy_dump=*/true);
   cmd->callback([c] { SetExitCode(Run(*c)); });
 }

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <optional>
 
 #include "ir/dump.hpp"
 #include "parse/cassandra/parser.hpp"
 #include "parse/ipomdp/ast_dump.hpp"
 #include "parse/ipomdp/parser.hpp"
+#include "parse/pomdpx/reader.hpp"
 #include "sema/lower.hpp"
 
 namespace ipomdpc::pipeline {
@@ -55,18 +57,36 @@ diag::Expected<ir::Model> LoadIpomdp(const std::string& path, const LoadOptions&
   return sema::Lower(*file, l, sink);
 }
 
+// The front ends that build and validate the IR themselves (no syntax tree): their options.
+template <class FrontEndOptions>
+FrontEndOptions DirectOptions(const LoadOptions& opts) {
+  FrontEndOptions o;
+  o.tolerance = opts.tolerance;
+  o.renormalize = opts.renormalize;
+  o.max_memory = opts.max_memory;
+  return o;
+}
+
+// --dump=ast of such a model: an error naming what it is (`kind`) and what reads it (`reader`).
+std::optional<diag::Diagnostic> NoSyntaxTree(const std::string& path, const Dumps& dumps, const std::string& kind,
+                                             const std::string& reader) {
+  if (!dumps.Wants(Stage::kAst)) return std::nullopt;
+  return diag::Error("--dump=ast: '" + path + "' is a " + kind + " model, which has no syntax tree (its " + reader +
+                     " builds the IR directly); --dump=ir shows the IR");
+}
+
 // parse/cassandra (which builds and validates the IR itself).
 diag::Expected<ir::Model> LoadCassandra(const std::string& path, const LoadOptions& opts, diag::Sink& sink,
                                         const Dumps& dumps) {
-  if (dumps.Wants(Stage::kAst))
-    return diag::Error("--dump=ast: '" + path +
-                       "' is a Cassandra model, which has no syntax tree (its parser builds the IR directly); "
-                       "--dump=ir shows the IR");
-  parse::CassandraOptions c;
-  c.tolerance = opts.tolerance;
-  c.renormalize = opts.renormalize;
-  c.max_memory = opts.max_memory;
-  return parse::ParseCassandraFile(path, c, sink);
+  if (auto e = NoSyntaxTree(path, dumps, "Cassandra", "parser")) return *e;
+  return parse::ParseCassandraFile(path, DirectOptions<parse::CassandraOptions>(opts), sink);
+}
+
+// parse/pomdpx (APPL's factored XML, flattened; it builds and validates the IR itself).
+diag::Expected<ir::Model> LoadPomdpx(const std::string& path, const LoadOptions& opts, diag::Sink& sink,
+                                     const Dumps& dumps) {
+  if (auto e = NoSyntaxTree(path, dumps, "POMDPX", "reader")) return *e;
+  return parse::ParsePomdpxFile(path, DirectOptions<parse::PomdpxOptions>(opts), sink);
 }
 
 }  // namespace
@@ -78,11 +98,13 @@ diag::Expected<ir::Model> LoadModel(const std::string& path, const LoadOptions& 
   diag::Expected<ir::Model> model = diag::Error("");
   if (ext == "pomdp") {
     model = LoadCassandra(path, opts, sink, dumps);
+  } else if (ext == "pomdpx") {
+    model = LoadPomdpx(path, opts, sink, dumps);
   } else if (ext == "ipomdp") {
     model = LoadIpomdp(path, opts, sink, dumps);
   } else {
     return diag::Error("cannot read '" + path + "': unknown model format '." + ext +
-                       "' (expected .pomdp/.POMDP or .ipomdp)");
+                       "' (expected .pomdp/.POMDP, .pomdpx or .ipomdp)");
   }
   if (model && sink.has_errors())  // warnings made errors; they are in the sink already
     return diag::Error("'" + path + "': warnings are treated as errors (-Werror)");

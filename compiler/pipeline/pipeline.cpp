@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "pipeline/version.hpp"
@@ -10,6 +11,8 @@
 #include "emit/emitters.hpp"
 #include "policy/dump.hpp"
 #include "policy/extract.hpp"
+#include "policy/minimize.hpp"
+#include "solve/point/improve.hpp"
 #include "solve/solver.hpp"
 
 namespace ipomdpc::pipeline {
@@ -76,7 +79,8 @@ diag::Expected<int> SafeAction(const ir::Model& m, const std::string& name) {
                      (hint.empty() ? "" : "; " + hint));
 }
 
-diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Options& o) {
+// The emit stage in `format` (compile's --format; also kJson for --save-policy).
+diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Options& o, emit::Format format) {
   const EmitSettings& e = *o.emit;
   emit::Artifact a;
   a.model = &m;
@@ -93,52 +97,150 @@ diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Opti
   a.options.runtime = e.runtime;
   a.options.layout = e.layout;
   a.options.belief_scalar = e.belief_scalar;
-  return emit::EmitterFor(e.format).emit(a);
+  return emit::EmitterFor(format).emit(a);
+}
+
+// Vectors from a file (they come without plans): certified as a solver's would be; when their
+// graph is worth less at b0 than they are, plans by point backups at the beliefs their policy
+// reaches (solve/point/improve.hpp), and the better graph.
+diag::Expected<policy::Certified> CertifyFileVectors(const ir::Model& m, const core::ValueFunction& vectors,
+                                                     const policy::CertifyOptions& co) {
+  auto certified = policy::Certify(m, vectors, co);
+  if (!certified) return certified;
+  const double claimed = vectors.ValueAt(m.start);
+  if (!certified->certified_value || m.discount >= 1 ||
+      *certified->certified_value >= claimed - 1e-9 * std::max(1.0, std::abs(claimed)))
+    return certified;
+  core::ValueFunction seed;
+  seed.closed = true;
+  const core::PolicyGraph& g = certified->graph;
+  for (int n = 0; n < g.num_nodes(); ++n) {
+    core::AlphaVector v;
+    v.values = g.values[static_cast<size_t>(n)];
+    v.action = g.action[static_cast<size_t>(n)];
+    for (int z = 0; z < g.num_observations; ++z) v.successor.push_back(g.Next(n, z));
+    seed.vectors.push_back(std::move(v));
+  }
+  solve::point::ImproveOptions io;
+  io.stop = co.eval.stop;
+  io.target = claimed;
+  solve::point::ImproveReport report;
+  const core::ValueFunction plans = solve::point::ImproveAtBeliefs(m, seed, vectors, io, &report);
+  auto better = policy::Certify(m, plans, co);
+  if (!better || !better->certified_value || *better->certified_value <= *certified->certified_value)
+    return certified;
+  better->notes = certified->notes +
+                  fmt::format("ipomdpc: note: the vectors' graph is worth {} at the start belief, the vectors {}: "
+                              "plans by point backups at {} beliefs their policy reaches ({} sweeps, {} vectors) "
+                              "give a graph worth {}\n",
+                              ir::FormatDouble(*certified->certified_value), ir::FormatDouble(claimed),
+                              report.beliefs, report.sweeps, report.vectors_added,
+                              ir::FormatDouble(*better->certified_value)) +
+                  better->notes;
+  return better;
+}
+
+// A graph from a file: one with exact node values (an ipomdpc JSON graph, minimized when it was
+// saved) is kept node for node, so every format drawn from it shows the same graph, and its
+// recorded certified value is kept when the exact evaluation here agrees with it; one without
+// (a .pg) is minimized first. `vf` gets the nodes' value vectors (the vectors of --runtime belief).
+policy::Certified CertifyFileGraph(const ir::Model& m, const policy::PolicyJson& p, const policy::CertifyOptions& co,
+                                   core::ValueFunction* vf) {
+  policy::Certified out;
+  core::PolicyGraph g = p.graph;
+  const bool has_values = static_cast<int>(g.values.size()) == g.num_nodes();
+  out.extracted_nodes = g.num_nodes();
+  if (!has_values || co.merge_tolerance) {
+    policy::MinimizeOptions mo;
+    if (co.merge_tolerance) mo.merge_tolerance = *co.merge_tolerance;
+    g = policy::Minimize(g, mo);
+  }
+  out.minimized_nodes = g.num_nodes();
+  core::EvaluateOptions eo = co.eval;
+  eo.bound_when_cut = true;
+  auto ev = core::Evaluate(m, g, eo);
+  if (!ev) {
+    out.notes += "ipomdpc: warning: the policy graph could not be evaluated exactly (" + ev.error().message +
+                 "); no certified value\n";
+  } else if (ev->error_bound > 0) {
+    out.value_bounds = std::make_pair(ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound);
+  } else {
+    double v = ev->value_at_start;
+    if (p.certified_value && std::abs(*p.certified_value - v) <= 1e-9 * std::max(1.0, std::abs(v))) {
+      v = *p.certified_value;
+    } else if (p.certified_value) {
+      out.notes += "ipomdpc: warning: the file's certified value " + ir::FormatDouble(*p.certified_value) +
+                   " is not the graph's exact value " + ir::FormatDouble(v) + " here; using the exact value\n";
+    }
+    out.certified_value = v;
+    if (!has_values || co.merge_tolerance) {
+      g.values.resize(static_cast<size_t>(g.num_nodes()));
+      for (int i = 0; i < g.num_nodes(); ++i) g.values[static_cast<size_t>(i)] = ev->V.row(i).transpose();
+    }
+  }
+  for (int i = 0; i < g.num_nodes() && static_cast<int>(g.values.size()) == g.num_nodes(); ++i)
+    vf->vectors.push_back({g.values[static_cast<size_t>(i)], g.action[static_cast<size_t>(i)], {}, {}});
+  out.graph = std::move(g);
+  return out;
 }
 
 }  // namespace
 
 diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   Result out;
-  out.solver = o.solver.solver.empty() ? solve::DefaultSolverFor(m) : o.solver.solver;
+  out.solver = o.policy                 ? o.policy->solver
+               : o.solver.solver.empty() ? solve::DefaultSolverFor(m)
+                                         : o.solver.solver;
   if (o.emit) {
     auto safe = SafeAction(m, o.emit->safe_action);
     if (!safe) return safe.take_error();
     out.safe_action = *safe;
   }
 
-  // solve. --time-limit bounds the whole run: `budget` runs out at the limit; the solver stops
-  // PostSolveReserve earlier so that extraction, minimization, evaluation and emission (which
-  // poll `budget` where their cost is unbounded: evaluation of large graphs) finish within it.
+  // solve (or the policy of a file: no solver runs). --time-limit bounds the whole run:
+  // `budget` runs out at the limit; the solver stops PostSolveReserve earlier so that
+  // extraction, minimization, evaluation and emission (which poll `budget` where their cost is
+  // unbounded: evaluation of large graphs) finish within it.
   solve::SolverOptions so = o.solver;
   so.solver = out.solver;
-  if (!so.point.finish_seconds)
-    so.point.finish_seconds = [&m, w = o.writes_solver_files](int64_t vectors) {
-      return FinishSecondsEstimate(m, vectors, w);
-    };
-  auto solver = solve::MakeSolver(so);
-  if (!solver) return solver.take_error();
   const core::StopControl budget(o.budget ? std::nullopt : so.time_limit);
-  std::optional<double> solver_limit = so.time_limit;
-  if (solver_limit) solver_limit = std::max(0.0, *solver_limit - PostSolveReserve(*solver_limit));
-  const core::StopControl own_stop(solver_limit);
-  auto solved = (**solver)(m, o.budget ? *o.budget : own_stop);
-  if (!solved) return solved.take_error();
-  out.solved = std::move(*solved);
-  const core::SolveStats& st = out.solved.stats;
-  if (o.emit && (st.interrupted || st.timed_out))
-    out.notes += fmt::format("ipomdpc: warning: solver {} stopped early ({}); emitting its best policy so far\n",
-                             out.solver, st.interrupted ? "interrupted" : "time limit");
+  if (o.policy) {
+    out.solved.stats.solver = out.solver;
+    if (!o.policy->is_graph) out.solved.value_function = o.policy->vectors;
+  } else {
+    if (!so.point.finish_seconds)
+      so.point.finish_seconds = [&m, w = o.writes_solver_files](int64_t vectors) {
+        return FinishSecondsEstimate(m, vectors, w);
+      };
+    auto solver = solve::MakeSolver(so);
+    if (!solver) return solver.take_error();
+    std::optional<double> solver_limit = so.time_limit;
+    if (solver_limit) solver_limit = std::max(0.0, *solver_limit - PostSolveReserve(*solver_limit));
+    const core::StopControl own_stop(solver_limit);
+    auto solved = (**solver)(m, o.budget ? *o.budget : own_stop);
+    if (!solved) return solved.take_error();
+    out.solved = std::move(*solved);
+    const core::SolveStats& st = out.solved.stats;
+    if (o.emit && (st.interrupted || st.timed_out))
+      out.notes += fmt::format("ipomdpc: warning: solver {} stopped early ({}); emitting its best policy so far\n",
+                               out.solver, st.interrupted ? "interrupted" : "time limit");
+  }
 
   // certify: the policy graph, evaluated over the finite horizon when there is one (needed at
   // discount 1); without emit a solver that found no vectors has nothing to certify.
-  if (!o.emit && out.solved.value_function.vectors.empty() && !out.solved.graph) return out;
+  if (!o.policy && !o.emit && out.solved.value_function.vectors.empty() && !out.solved.graph) return out;
   policy::CertifyOptions co;
   co.merge_tolerance = o.merge_tolerance;
   co.eval.horizon = so.horizon ? so.horizon : m.horizon;
   co.eval.stop = o.budget ? nullptr : &budget;
   co.eval.threads = core::ResolveThreads(so.threads);
-  auto certified = policy::Certify(m, out.solved, co);
+  diag::Expected<policy::Certified> certified = diag::Error("");
+  if (o.policy && o.policy->is_graph)
+    certified = CertifyFileGraph(m, *o.policy, co, &out.solved.value_function);
+  else if (o.policy)
+    certified = CertifyFileVectors(m, o.policy->vectors, co);
+  else
+    certified = policy::Certify(m, out.solved, co);
   if (!certified) return certified.take_error();
   out.certified_horizon = co.eval.horizon;
   out.notes += certified->notes;
@@ -150,9 +252,14 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
 
   // emit
   if (!o.emit) return out;
-  auto text = Emit(m, out, o);
+  auto text = Emit(m, out, o, o.emit->format);
   if (!text) return text.take_error();
   out.text = std::move(*text);
+  if (o.save_policy) {
+    auto json = Emit(m, out, o, emit::Format::kJson);
+    if (!json) return json.take_error();
+    out.policy_json = std::move(*json);
+  }
   return out;
 }
 

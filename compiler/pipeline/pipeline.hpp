@@ -7,6 +7,9 @@
 //                         -> certify (extract, minimize, evaluate) -> [policy]  policy::Certified
 //                         -> emit                                               std::string
 //
+// `compile --policy FILE` replaces the solve stage by the file's policy (Options::policy): no
+// solver runs, and certify takes the file's vectors or graph.
+//
 // `ipomdpc compile` runs every stage; `ipomdpc solve` stops after certify (and writes the
 // solver's own files); `ipomdpc pareto` runs solve and certify once per node budget
 // (pareto.hpp). Stages never talk through globals: one type crosses each boundary.
@@ -23,6 +26,7 @@
 #include "emit/artifact.hpp"
 #include "ir/model.hpp"
 #include "policy/certify.hpp"
+#include "policy/graph_json.hpp"
 #include "solve/options.hpp"
 
 namespace ipomdpc::pipeline {
@@ -65,6 +69,18 @@ struct Options {
   /// The caller writes the solver's own files after the run (solve -o): the point solvers'
   /// finish_seconds counts writing their vectors.
   bool writes_solver_files = false;
+  /// compile --policy FILE (policy::ReadPolicyFile): this policy instead of a solver's; no
+  /// solver runs. Vectors (.policy, .alpha, JSON vectors) are certified as a solver's would be;
+  /// when the graph extracted from them is worth less at b0 than they are (vectors come without
+  /// plans), point backups at the beliefs their policy reaches give it plans
+  /// (solve/point/improve.hpp) and the better graph is kept. A graph with node values (an
+  /// ipomdpc JSON graph, minimized when it was saved) is kept node for node and evaluated
+  /// exactly, its recorded certified value kept when this evaluation agrees to 1e-9, so every
+  /// format drawn from it shows the same graph; a graph without them (a .pg) is minimized
+  /// first. The stamped solver is the file's.
+  const policy::PolicyJson* policy = nullptr;
+  /// Also emit the certified graph as JSON (Result::policy_json): compile --save-policy.
+  bool save_policy = false;
   Dumps dumps;
 };
 
@@ -75,6 +91,7 @@ struct Result {
   std::optional<int> certified_horizon;        ///< the horizon certification evaluated over
   int safe_action = 0;                         ///< index of the resolved --safe-action (emit)
   std::string text;                            ///< the emitted file (emit)
+  std::string policy_json;                     ///< with save_policy: the graph as --format json (emit)
   /// Remarks for stderr, one "ipomdpc: note/warning: ..." line each: the solver stopping early
   /// (emit), then certification's notes.
   std::string notes;
