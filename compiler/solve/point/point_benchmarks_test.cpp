@@ -103,12 +103,14 @@ TEST(Simulation, ReturnAgreesWithTheLowerBound) {
   // tiger.95 solved to a gap of 1e-3: the simulated discounted return of the alpha-vector policy
   // must contain the bound in its 95% interval (SARSOP's shipped log: mean 19.26, CI (18.99,
   // 19.54) over 1000 runs). 300 steps make the truncation (0.95^300 * 200 < 1e-4) negligible.
+  // Under the sanitizers 1000 runs, as SARSOP's log: with 4000 (each step picks the best of
+  // ~700 vectors) the ASan+UBSan build passed the 600-s test limit on the shared 2-core machine.
   for (const char* file : {"tiger.95.POMDP", "shuttle.95.POMDP"}) {
     SCOPED_TRACE(file);
     ir::Model m = support::LoadModel(file);
     SolveResult r = SolveWith(m, "sarsop", 20.0, 1e-3);
     policy::SimulateOptions so;
-    so.runs = 4000;
+    so.runs = support::kSanitized ? 1000 : 4000;
     so.steps = 300;
     so.seed = 7;
     so.threads = 1;
