@@ -231,7 +231,10 @@ int main(int argc, char** argv) {
   beliefs.push_back({"full", RandomBelief(S, S, rng)});
   ir::BeliefUpdater flat_upd(m);
   std::vector<ir::Successor> out;
-  for (const auto& [kind, b] : beliefs) {
+  for (const auto& kind_belief : beliefs) {
+    // Not a structured binding: C++17 lambdas (below) cannot capture one (clang rejects it).
+    const std::string& kind = kind_belief.first;
+    const ir::SparseBelief& b = kind_belief.second;
     for (int a = 0; a < A; ++a) {
       const int64_t n = static_cast<int64_t>(b.nnz());
       ir::SparseBelief pb;

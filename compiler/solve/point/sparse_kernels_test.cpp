@@ -255,7 +255,10 @@ TEST(SparseObservations, FibEqualsTheDenseFib) {
 
 // Threads only split the work: the same bytes for 1 and 2 workers.
 TEST(Threads, OneAndTwoWorkersGiveTheSameBytes) {
-  for (const auto& [name, m] : Models()) {
+  for (const Named& model : Models()) {
+    // Not a structured binding: C++17 lambdas (run, below) cannot capture one (clang rejects it).
+    const std::string& name = model.name;
+    const ir::Model& m = model.model;
     if (name != "hallway.POMDP" && name != "search_and_safety.ipomdp" && name != "RockSample_4_4.pomdp") continue;
     SCOPED_TRACE(name);
     PointModel one(m, 1), two(m, 2);
