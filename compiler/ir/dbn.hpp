@@ -47,6 +47,9 @@ struct Cpt {
 struct Dbn {
   std::vector<int32_t> state_sizes;        ///< domain size per state component
   std::vector<int32_t> observation_sizes;  ///< domain size per observation component
+  /// Names per component, for `info`: every component, a constant (one-value) factor included,
+  /// which ir::Structure leaves out (so its indices are not the DBN's). Empty: "s<i>", "z<i>".
+  std::vector<std::string> state_names, observation_names;
   std::vector<Cpt> transition;             ///< per state component: P(s'_c | pa_c(s), a)
   std::vector<Cpt> observation;            ///< per observation component: P(z_o | pa_o(s'), a)
   int num_actions = 0;

@@ -27,11 +27,10 @@ int64_t SparseBytes(const std::vector<SparseMatrix>& ms) {
   return b;
 }
 
-std::string Name(const Model& m, bool observation, int i) {
-  if (m.structure) {
-    const auto& f = observation ? m.structure->observation_factors : m.structure->state_factors;
-    if (i < static_cast<int>(f.size())) return f[i].name;
-  }
+// The DBN's own names: ir::Structure leaves constant factors out, so its indices can differ.
+std::string Name(const Dbn& d, bool observation, int i) {
+  const auto& names = observation ? d.observation_names : d.state_names;
+  if (i < static_cast<int>(names.size())) return names[i];
   return (observation ? "z" : "s") + std::to_string(i);
 }
 
@@ -137,8 +136,8 @@ std::optional<FactoredSummary> SummarizeFactored(const Model& m, KernelMode mode
     std::vector<FactoredSummary::Component> out;
     for (size_t i = 0; i < cpts.size(); ++i) {
       FactoredSummary::Component c;
-      c.name = Name(m, observation, static_cast<int>(i)) + (observation ? "" : "'");
-      for (int32_t p : cpts[i].parents) c.parents.push_back(Name(m, false, p) + (observation ? "'" : ""));
+      c.name = Name(d, observation, static_cast<int>(i)) + (observation ? "" : "'");
+      for (int32_t p : cpts[i].parents) c.parents.push_back(Name(d, false, p) + (observation ? "'" : ""));
       c.reads_action = cpts[i].reads_action;
       out.push_back(std::move(c));
     }
@@ -154,7 +153,7 @@ std::optional<FactoredSummary> SummarizeFactored(const Model& m, KernelMode mode
   f.product_ok = product.ok();
   f.product = ChooseTransitionProduct(m, product, mode);
   if (product.ok())
-    for (int c : product.order()) f.product_order.push_back(Name(m, false, c) + "'");
+    for (int c : product.order()) f.product_order.push_back(Name(d, false, c) + "'");
   DbnFibBackup fib(m);
   f.fib_ok = fib.ok();
   f.fib = ChooseFib(m, fib, mode);

@@ -267,7 +267,11 @@ std::shared_ptr<const ir::Dbn> DbnRecorder::Finish() {
         if (std::find(f.begin(), f.end(), -1) != f.end()) return nullptr;
   auto dbn = std::make_shared<ir::Dbn>();
   dbn->state_sizes = sizes_;
-  for (const auto& o : p_.observations) dbn->observation_sizes.push_back(sizes_[o.of]);
+  for (const auto& c : p_.comps) dbn->state_names.push_back(c.name);
+  for (const auto& o : p_.observations) {
+    dbn->observation_sizes.push_back(sizes_[o.of]);
+    dbn->observation_names.push_back(o.name);
+  }
   dbn->num_actions = A_;
   for (Slot& s : trans_) dbn->transition.push_back(Pack(s, &dbn->notes));
   for (Slot& s : obs_) dbn->observation.push_back(Pack(s, &dbn->notes));

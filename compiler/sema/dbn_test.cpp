@@ -95,7 +95,7 @@ void ExpectSameMatrix(const ir::SparseMatrix& x, const ir::SparseMatrix& y, cons
 
 std::string Parents(const ir::Model& m, const ir::Cpt& c) {
   std::string s;
-  for (int32_t p : c.parents) s += (s.empty() ? "" : ",") + m.structure->state_factors[p].name;
+  for (int32_t p : c.parents) s += (s.empty() ? "" : ",") + m.dbn->state_names[p];
   if (c.reads_action) s += (s.empty() ? "" : ",") + std::string("a");
   return s;
 }
@@ -121,9 +121,14 @@ TEST(Dbn, SearchAndSafetyParentsAndMemory) {
   std::vector<std::string> t, o;
   for (const auto& c : m.dbn->transition) t.push_back(Parents(m, c));
   for (const auto& c : m.dbn->observation) o.push_back(Parents(m, c));
-  // IS = human x explored x victim x command x obstacle x distance.
+  // IS = human x explored x victim x command x obstacle x distance, then skill: at the default
+  // types = 1 a constant factor, which the names and ir::Structure leave out and the DBN keeps
+  // (one value, no parents).
   EXPECT_EQ(t, (std::vector<std::string>{"human", "human,explored,a", "human,explored,a", "command", "obstacle",
-                                         "command,obstacle,distance,a"}));
+                                         "command,obstacle,distance,a", ""}));
+  EXPECT_EQ(m.dbn->state_names.back(), "skill");
+  EXPECT_EQ(m.dbn->state_sizes.back(), 1);
+  EXPECT_EQ(m.structure->state_factors.size() + 1, m.dbn->state_names.size());
   EXPECT_EQ(o, (std::vector<std::string>{"human", "explored", "victim", "command", "obstacle", "distance"}));
   const int64_t flat = m.MemoryBytes();
   EXPECT_LT(m.dbn->MemoryBytes() * 1000, flat) << m.dbn->MemoryBytes() << " vs " << flat;
