@@ -1,5 +1,6 @@
 # Point-based solver benchmarks (docs/point-solvers.md): bounds over time, time to a 1% gap,
 # peak memory; side by side with SARSOP's pomdpsol when SARSOP_POMDPSOL is set (run_bench.sh).
+# point_bench also reads .ipomdp models with -D parameters (bench/structured/run.sh).
 add_executable(point_bench point_bench.cpp)
 target_link_libraries(point_bench PRIVATE ipomdpc_pipeline nlohmann_json::nlohmann_json ipomdpc_warnings)
 

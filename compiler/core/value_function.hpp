@@ -67,6 +67,11 @@ struct SolveStats {
   /// rounding, and (nlp) whether no NLP optimum beat the warm start it was given.
   std::optional<double> stochastic_value;
   bool from_warm_start = false;
+  /// Point-based solvers: how T_a w and the FIB backup ran ("flat" or "factored", ir/dbn_choice.hpp;
+  /// empty for the other solvers), and how many belief updates (every successor of a belief and
+  /// action) ran on each kernel.
+  std::string transition_kernel, fib_kernel;
+  int64_t flat_belief_updates = 0, factored_belief_updates = 0;
 };
 
 struct SolveResult {

@@ -9,6 +9,7 @@
 
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
+#include "ir/dbn_choice.hpp"
 #include "ir/model.hpp"
 #include "solve/point/bounds.hpp"
 #include "solve/point/point_common.hpp"
@@ -28,7 +29,8 @@ void AddBoundsCommand(CLI::App& app) {
     if (auto err = solve::point::CheckPointModel(*model)) return SetExitCode(ReportError(*err));
     core::StopControl::InstallSignalHandler();
     core::StopControl stop;
-    solve::point::InitialBounds b = solve::point::ComputeInitialBounds(*model, &stop);
+    solve::point::InitialBounds b = solve::point::ComputeInitialBounds(
+        *model, &stop, 1, ir::ParseKernelMode(args->kernels).value_or(ir::KernelMode::kAuto));
     const std::string& blind_action = model->actions[b.blind_action];
     if (args->json) {
       nlohmann::ordered_json j;

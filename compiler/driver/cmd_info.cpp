@@ -24,14 +24,16 @@ void AddInfoCommand(CLI::App& app) {
     auto model = LoadForCommand(args->model, &exit_code);
     if (!model) return SetExitCode(exit_code);
     const std::string hash = ir::ModelHash(*model);
+    const ir::KernelMode kernels = ir::ParseKernelMode(args->kernels).value_or(ir::KernelMode::kAuto);
     if (args->json) {
-      std::fputs((SummaryJson(*model, hash).dump(2) + "\n").c_str(), stdout);
+      std::fputs((SummaryJson(*model, hash, kernels).dump(2) + "\n").c_str(), stdout);
     } else {
       std::string out = SummaryParagraph(*model, hash);
       out += "States: " + NameList(model->states) + "\n";
       out += "Actions: " + NameList(model->actions) + "\n";
       out += "Observations: " + NameList(model->observations) + "\n";
-      out += StructureText(*model);
+      out += StructureText(*model, kernels);
+      out += KernelsText(*model, kernels);
       std::fputs(out.c_str(), stdout);
     }
     SetExitCode(kExitOk);

@@ -46,6 +46,10 @@ void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& position
 
 void AddReportFlags(CLI::App* cmd, ReportFlags& flags) {
   cmd->add_flag("--json", flags.json, "Print a JSON object instead of text");
+  cmd->add_option("--kernels", flags.kernels,
+                  "On a model with factors: auto (factored kernels where they are faster), flat or factored")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "flat", "factored"}));
   AddModelFlags(cmd, flags.model, "MODEL");
 }
 

@@ -39,8 +39,9 @@ void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& position
 struct ReportFlags {
   ModelFlags model;
   bool json = false;
+  std::string kernels = "auto";  ///< --kernels (ir/dbn_choice.hpp): what info reports, what bounds runs
 };
-/// AddModelFlags (positional MODEL) and --json.
+/// AddModelFlags (positional MODEL), --json and --kernels.
 void AddReportFlags(CLI::App* cmd, ReportFlags& flags);
 
 /// The dump hook of --dump: each stage's text to stdout.

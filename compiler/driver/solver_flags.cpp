@@ -43,6 +43,11 @@ void AddSolverFlags(CLI::App* cmd, SolverFlags& f) {
   cmd->add_option("--threads", o.threads, "Worker threads (0: all cores); results never depend on it")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--kernels", o.point.kernels,
+                  "Point-based solvers on a model with factors (.ipomdp): auto (factored T w, FIB and belief "
+                  "updates where the operation counts say they are faster; info prints the choice), flat or factored")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "flat", "factored"}));
   cmd->add_option("--lp", o.exact.lp,
                   "LP back end for pruning: auto (dense up to 64 states, else clp), clp (COIN-OR CLP), dense (own "
                   "small simplex) or exact (CGAL, exact arithmetic)")

@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <climits>
+
+#include "ir/dbn_choice.hpp"
+
 namespace ipomdpc::driver {
 
 namespace {
@@ -39,7 +43,37 @@ std::string SummaryParagraph(const ir::Model& m, const std::string& hash) {
   return out;
 }
 
-std::string StructureText(const ir::Model& m) {
+namespace {
+bool BeliefPerCall(const ir::FactoredSummary& f) {
+  return f.belief_ok && f.large &&
+         (f.successors_factored_from != INT64_MAX || f.mode == ir::KernelMode::kFactored);
+}
+const char* BeliefKernel(const ir::FactoredSummary& f) {
+  if (!BeliefPerCall(f)) return "flat";
+  return f.mode == ir::KernelMode::kFactored ? "factored" : "per belief";
+}
+nlohmann::ordered_json KernelsJsonOf(const std::optional<ir::FactoredSummary>& f) {
+  if (!f) return {{"transition_product", "flat"}, {"fib_backup", "flat"}, {"belief_update", "flat"}};
+  return {{"transition_product", f->product.factored ? "factored" : "flat"},
+          {"fib_backup", f->fib.factored ? "factored" : "flat"},
+          {"belief_update", BeliefKernel(*f)}};
+}
+}  // namespace
+
+std::string KernelsText(const ir::Model& m, ir::KernelMode mode) {
+  auto f = ir::SummarizeFactored(m, mode);
+  if (!f) return "Kernels: flat (the model has no factored transition)\n";
+  return fmt::format("Kernels: T w {}, FIB backup {}, belief update {}\n", f->product.factored ? "factored" : "flat",
+                     f->fib.factored ? "factored" : "flat",
+                     std::string(BeliefKernel(*f)) == "per belief" ? "per belief (flat on small supports)"
+                                                                   : BeliefKernel(*f));
+}
+
+nlohmann::ordered_json KernelsJson(const ir::Model& m, ir::KernelMode mode) {
+  return KernelsJsonOf(ir::SummarizeFactored(m, mode));
+}
+
+std::string StructureText(const ir::Model& m, ir::KernelMode mode) {
   if (!m.structure) return "";
   std::string out = "Structure:\n";
   auto factors = [&](const char* what, const std::vector<ir::Factor>& fs) {
@@ -52,10 +86,12 @@ std::string StructureText(const ir::Model& m) {
   factors("state", m.structure->state_factors);
   factors("observation", m.structure->observation_factors);
   for (const auto& n : m.structure->notes) out += "  " + n + "\n";
+  if (auto f = ir::SummarizeFactored(m, mode))
+    for (const auto& line : f->Lines()) out += "  " + line + "\n";
   return out;
 }
 
-nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash) {
+nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash, ir::KernelMode mode) {
   nlohmann::ordered_json j;
   auto [rmin, rmax] = RewardRange(m);
   j["format"] = m.format;
@@ -82,6 +118,33 @@ nlohmann::ordered_json SummaryJson(const ir::Model& m, const std::string& hash) 
                       {"observation_factors", factors(m.structure->observation_factors)},
                       {"notes", m.structure->notes}};
   }
+  const std::optional<ir::FactoredSummary> f = ir::SummarizeFactored(m, mode);
+  if (f) {
+    auto components = [](const std::vector<ir::FactoredSummary::Component>& cs) {
+      nlohmann::ordered_json a = nlohmann::ordered_json::array();
+      for (const auto& c : cs) a.push_back({{"name", c.name}, {"parents", c.parents}, {"reads_action", c.reads_action}});
+      return a;
+    };
+    nlohmann::ordered_json fj;
+    fj["transition"] = components(f->transition);
+    fj["observation"] = components(f->observation);
+    fj["cpt_bytes"] = {{"T", f->transition_cpt_bytes}, {"O", f->observation_cpt_bytes}};
+    fj["flat_bytes"] = {{"T", f->flat_t_bytes}, {"O", f->flat_o_bytes}};
+    fj["transition_product"] = {{"kernel", f->product.factored ? "factored" : "flat"},
+                                {"factored_ops", f->product.factored_ops},
+                                {"flat_ops", f->product.flat_ops},
+                                {"order", f->product_order}};
+    fj["fib_backup"] = {{"kernel", f->fib.factored ? "factored" : "flat"},
+                        {"factored_ops", f->fib.factored_ops},
+                        {"flat_ops", f->fib.flat_ops}};
+    fj["min_factored_nonzeros"] = ir::kMinFactoredNonzeros;
+    fj["successors_factored_from"] = f->successors_factored_from == INT64_MAX
+                                         ? nlohmann::ordered_json(nullptr)
+                                         : nlohmann::ordered_json(f->successors_factored_from);
+    fj["notes"] = f->notes;
+    j["factored"] = std::move(fj);
+  }
+  j["kernels"] = KernelsJsonOf(f);
   return j;
 }
 

@@ -99,8 +99,10 @@ TEST(CanonicalOptions, DefaultsKeepTheirTextAndChangesAddALine) {
   n.solver.controller.bpi.stall_iterations = 5;
   n.solver.controller.bpi.time_share = 0.25;
   n.solver.point.trial_ratios = {0.5};
-  EXPECT_EQ(CanonicalOptions(n, "incprune"),
-            standard + "trial-ratios=0.5\nbpi-time-share=0.25\nbpi-stall-iterations=5\nnlp-restarts=7\n");
+  n.solver.point.kernels = "flat";
+  EXPECT_EQ(CanonicalOptions(n, "incprune"), standard +
+                                                 "trial-ratios=0.5\nkernels=flat\nbpi-time-share=0.25\nbpi-stall-"
+                                                 "iterations=5\nnlp-restarts=7\n");
   // Settings that do not change a converged result stay out.
   Options t;
   t.emit = EmitSettings{};

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "ir/belief.hpp"
+#include "ir/dbn_choice.hpp"
 #include "core/evaluate.hpp"
 #include "core/visits.hpp"
 #include "policy/minimize.hpp"
@@ -100,7 +101,7 @@ PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int sta
   };
   add(start_vec, ir::SparseBelief::FromDense(m.start));
   g.start = 0;
-  ir::BeliefUpdater updater(m);
+  ir::ChosenBeliefUpdater updater(m);  // as the point-based solvers: the same successor beliefs
   std::vector<ir::Successor> succ;
   while (!queue.empty()) {
     auto [node, b] = std::move(queue.front());

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 
+#include "ir/dbn.hpp"
 #include "parse/ipomdp/parser.hpp"
 #include "sema/eval.hpp"
 #include "sema/size_limit.hpp"
@@ -54,7 +55,8 @@ struct Acc {
 
 class Lowerer {
  public:
-  Lowerer(const Program& p, diag::Sink& sink) : p_(p), sink_(sink) {
+  Lowerer(const Program& p, DbnReads reads, diag::Sink& sink)
+      : p_(p), sink_(sink), dbn_(p, std::move(reads), static_cast<int>(p.robot_actions.size())) {
     const int k = static_cast<int>(p_.comps.size());
     stride_.assign(k, 1);
     for (int c = k - 2; c >= 0; --c) stride_[c] = stride_[c + 1] * p_.comps[c + 1].size();
@@ -67,6 +69,15 @@ class Lowerer {
     num_obs_ = ko == 0 ? 1 : obs_stride_[0] * ObsSize(0);
     obs_acc_.resize(ko);
     obs_dists_.resize(ko);
+    // A factor of one value is a constant (e.g. a range 0..n-1 at n = 1): it adds nothing to the
+    // names or the structure, so a model keeps its IR when a size parameter collapses a factor.
+    // The mixed-radix index is the same with or without it (its stride factor is 1).
+    named_.assign(k, true);
+    for (int c = 0; c < k; ++c) named_[c] = !IsConstantFactor(c);
+    if (std::none_of(named_.begin(), named_.end(), [](bool b) { return b; })) named_.assign(k, true);
+    obs_named_.assign(ko, true);
+    for (int o = 0; o < ko; ++o) obs_named_[o] = !IsConstantFactor(p_.observations[o].of);
+    if (std::none_of(obs_named_.begin(), obs_named_.end(), [](bool b) { return b; })) obs_named_.assign(ko, true);
   }
 
   ir::Model Run() {
@@ -97,6 +108,7 @@ class Lowerer {
         Env env{idx.data(), nullptr, a};
         size_t row_begin = values.size();
         NextDistributions(env);
+        for (int c = 0; c < k; ++c) dbn_.RecordTransition(a, c, idx.data(), dists_[c]);
         AppendProduct(dists_, stride_, inner, values);
         if (values.size() > static_cast<size_t>(INT32_MAX))
           Fail(p_.model_loc, "action '" + p_.robot_actions[a] + "' has more than 2^31 transition nonzeros");
@@ -122,12 +134,16 @@ class Lowerer {
       m.O.push_back(BuildObservations(a));
     }
     FillStructure(m);
+    m.dbn = FinishDbn();
     Warn(m);
     return m;
   }
 
  private:
   int ObsSize(int o) const { return p_.comps[p_.observations[o].of].size(); }
+  bool IsConstantFactor(int c) const {
+    return p_.comps[c].kind == Component::kFactor && p_.comps[c].size() == 1;
+  }
 
   void Decode(int s, int* idx) const {
     for (size_t c = 0; c < p_.comps.size(); ++c) {
@@ -139,7 +155,8 @@ class Lowerer {
   std::string StateName(const int* idx) const {
     std::string n;
     for (size_t c = 0; c < p_.comps.size(); ++c) {
-      if (c) n += '/';
+      if (!named_[c]) continue;
+      if (!n.empty()) n += '/';
       n += p_.comps[c].labels[idx[c]];
     }
     return n;
@@ -319,26 +336,50 @@ class Lowerer {
   }
 
   void NextDistributions(const Env& env) {
-    for (size_t c = 0; c < p_.comps.size(); ++c) {
-      const Component& comp = p_.comps[c];
-      auto& out = dists_[c];
-      if (comp.kind == Component::kModel || (comp.kind == Component::kFactor && !p_.transitions[c])) {
-        out.assign(1, {env.cur[c], 1.0});
-        continue;
-      }
-      Acc& acc = acc_[c];
-      acc.Reset(comp.size());
-      if (comp.kind == Component::kHumanAction) {
-        int m = p_.model_comp >= 0 ? env.cur[p_.model_comp] : 0;
-        std::string origin = "model '" + p_.model_names[m] + "' of '" + p_.human_name + "'";
-        Where w{Where::kTransition, &origin, &env};
-        EvalDist(p_.policies[m], env, comp, acc, w);
-      } else {
-        Where w{Where::kTransition, &p_.transition_origin[c].what, &env};
-        EvalDist(*p_.transitions[c], env, comp, acc, w);
-      }
-      acc.Take(out);
+    for (size_t c = 0; c < p_.comps.size(); ++c) NextDistribution(static_cast<int>(c), env);
+  }
+
+  // P(s'_c | s, a) into dists_[c].
+  void NextDistribution(int c, const Env& env) {
+    const Component& comp = p_.comps[c];
+    auto& out = dists_[c];
+    if (comp.kind == Component::kModel || (comp.kind == Component::kFactor && !p_.transitions[c])) {
+      out.assign(1, {env.cur[c], 1.0});
+      return;
     }
+    Acc& acc = acc_[c];
+    acc.Reset(comp.size());
+    if (comp.kind == Component::kHumanAction) {
+      int m = p_.model_comp >= 0 ? env.cur[p_.model_comp] : 0;
+      std::string origin = "model '" + p_.model_names[m] + "' of '" + p_.human_name + "'";
+      Where w{Where::kTransition, &origin, &env};
+      EvalDist(p_.policies[m], env, comp, acc, w);
+    } else {
+      Where w{Where::kTransition, &p_.transition_origin[c].what, &env};
+      EvalDist(*p_.transitions[c], env, comp, acc, w);
+    }
+    acc.Take(out);
+  }
+
+  // The DBN: components whose recorded parents were refuted are recorded again at every (s, a).
+  std::shared_ptr<const ir::Dbn> FinishDbn() {
+    const int S = num_states_, A = static_cast<int>(p_.robot_actions.size());
+    const std::vector<int> trans = dbn_.RefutedTransitions(), obs = dbn_.RefutedObservations();
+    std::vector<int> idx(p_.comps.size());
+    for (int a = 0; a < A && !(trans.empty() && obs.empty()); ++a)
+      for (int s = 0; s < S; ++s) {
+        Decode(s, idx.data());
+        Env env{idx.data(), nullptr, a};
+        for (int c : trans) {
+          NextDistribution(c, env);
+          dbn_.RecordTransition(a, c, idx.data(), dists_[c]);
+        }
+        for (int o : obs) {
+          ObservationDistribution(o, env);
+          dbn_.RecordObservation(a, o, idx.data(), obs_dists_[o]);
+        }
+      }
+    return dbn_.Finish();
   }
 
   // ---- Observations and start ---------------------------------------------------------------
@@ -353,12 +394,29 @@ class Lowerer {
       std::string n;
       int rest = z;
       for (int o = 0; o < ko; ++o) {
-        if (o) n += '/';
-        n += p_.comps[p_.observations[o].of].labels[rest / obs_stride_[o]];
+        const int v = rest / obs_stride_[o];
         rest %= obs_stride_[o];
+        if (!obs_named_[o]) continue;
+        if (!n.empty()) n += '/';
+        n += p_.comps[p_.observations[o].of].labels[v];
       }
       m.observations.push_back(std::move(n));
     }
+  }
+
+  // P(z_o | s', a) into obs_dists_[o]; env.cur is the state entered.
+  void ObservationDistribution(int o, const Env& env) {
+    const ObsComponent& oc = p_.observations[o];
+    if (!oc.noise) {
+      obs_dists_[o].assign(1, {env.cur[oc.of], 1.0});
+      return;
+    }
+    const Component& tc = p_.comps[oc.of];
+    obs_acc_[o].Reset(tc.size());
+    std::string origin = "observation '" + oc.name + "'";
+    Where w{Where::kObservation, &origin, &env};
+    EvalDist(*oc.noise, env, tc, obs_acc_[o], w);
+    obs_acc_[o].Take(obs_dists_[o]);
   }
 
   ir::SparseMatrix BuildObservations(int a) {
@@ -370,17 +428,8 @@ class Lowerer {
       Decode(s, idx.data());
       Env env{idx.data(), nullptr, a};
       for (size_t o = 0; o < p_.observations.size(); ++o) {
-        const ObsComponent& oc = p_.observations[o];
-        if (!oc.noise) {
-          obs_dists_[o].assign(1, {idx[oc.of], 1.0});
-          continue;
-        }
-        const Component& tc = p_.comps[oc.of];
-        obs_acc_[o].Reset(tc.size());
-        std::string origin = "observation '" + oc.name + "'";
-        Where w{Where::kObservation, &origin, &env};
-        EvalDist(*oc.noise, env, tc, obs_acc_[o], w);
-        obs_acc_[o].Take(obs_dists_[o]);
+        ObservationDistribution(static_cast<int>(o), env);
+        dbn_.RecordObservation(a, static_cast<int>(o), idx.data(), obs_dists_[o]);
       }
       AppendProduct(obs_dists_, obs_stride_, inner, values);
       outer[s + 1] = static_cast<int32_t>(values.size());
@@ -413,8 +462,11 @@ class Lowerer {
 
   void FillStructure(ir::Model& m) const {
     ir::Structure st;
-    for (const auto& c : p_.comps) st.state_factors.push_back({c.name, c.labels});
-    for (const auto& o : p_.observations) st.observation_factors.push_back({o.name, p_.comps[o.of].labels});
+    for (size_t c = 0; c < p_.comps.size(); ++c)
+      if (named_[c]) st.state_factors.push_back({p_.comps[c].name, p_.comps[c].labels});
+    for (size_t o = 0; o < p_.observations.size(); ++o)
+      if (obs_named_[o])
+        st.observation_factors.push_back({p_.observations[o].name, p_.comps[p_.observations[o].of].labels});
     auto join = [](const std::vector<std::string>& v) {
       std::string s;
       for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
@@ -429,14 +481,22 @@ class Lowerer {
         line += (j ? ", " : "") + p_.model_names[j] + " (prior " + Num(p_.model_priors[j]) + ")";
       st.notes.push_back(line);
     }
-    std::string sp;
-    for (size_t c = 0; c < p_.comps.size(); ++c)
-      sp += (c ? " x " : "") + p_.comps[c].name + "(" + std::to_string(p_.comps[c].size()) + ")";
+    std::string sp, constants;
+    for (size_t c = 0; c < p_.comps.size(); ++c) {
+      if (!named_[c]) {
+        constants += (constants.empty() ? "" : ", ") + p_.comps[c].name;
+        continue;
+      }
+      sp += (sp.empty() ? "" : " x ") + p_.comps[c].name + "(" + std::to_string(p_.comps[c].size()) + ")";
+    }
     st.notes.push_back("interactive state IS = " + sp + " = " + std::to_string(num_states_) + " states" +
                        (p_.model_comp >= 0 ? " (the model M_j is latent)" : ""));
+    if (!constants.empty()) st.notes.push_back("constant factors (one value, left out of the names): " + constants);
     std::string obs;
-    for (size_t o = 0; o < p_.observations.size(); ++o)
-      obs += (o ? " x " : "") + p_.observations[o].name + (p_.observations[o].noise ? " (noisy)" : " (exact)");
+    for (size_t o = 0; o < p_.observations.size(); ++o) {
+      if (!obs_named_[o]) continue;
+      obs += (obs.empty() ? "" : " x ") + p_.observations[o].name + (p_.observations[o].noise ? " (noisy)" : " (exact)");
+    }
     st.notes.push_back("observation Z = " + (obs.empty() ? std::string("none") : obs) + " = " +
                        std::to_string(num_obs_) + " observations");
     for (const auto& r : p_.rewards) st.notes.push_back(std::string(r.sign < 0 ? "cost '" : "reward '") + r.name + "'");
@@ -488,17 +548,23 @@ class Lowerer {
   const Program& p_;
   diag::Sink& sink_;
   std::vector<int> stride_, obs_stride_;
+  std::vector<bool> named_, obs_named_;  ///< components that appear in names and the structure
   int num_states_ = 1, num_obs_ = 1;
   std::vector<Acc> acc_, obs_acc_;
   std::vector<std::vector<std::pair<int, double>>> dists_, obs_dists_;
   std::vector<const std::string*> conds_;
+  DbnRecorder dbn_;
 };
 
 }  // namespace
 
 diag::Expected<ir::Model> LowerProgram(const Program& program, diag::Sink& sink) {
+  return LowerProgram(program, AnalyzeReads(program), sink);
+}
+
+diag::Expected<ir::Model> LowerProgram(const Program& program, DbnReads reads, diag::Sink& sink) {
   try {
-    return Lowerer(program, sink).Run();
+    return Lowerer(program, std::move(reads), sink).Run();
   } catch (Failure& f) {
     return std::move(f.d);
   }

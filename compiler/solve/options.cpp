@@ -34,6 +34,7 @@ std::string CanonicalSettings(const SolverOptions& o) {
       t += (i ? "," : "") + ir::FormatDouble(o.point.trial_ratios[i]);
     t += "\n";
   }
+  if (o.point.kernels != PointOptions{}.kernels) t += "kernels=" + o.point.kernels + "\n";
   const ControllerOptions& c = o.controller;
   const ControllerOptions d;
   if (c.max_nodes) t += "max-nodes=" + std::to_string(*c.max_nodes) + "\n";

@@ -39,6 +39,10 @@ struct PointOptions {
   /// that the whole command keeps its time limit. Optional; does not change results without a
   /// deadline.
   std::function<double(int64_t vectors)> finish_seconds;
+  /// "auto", "flat" or "factored": how T_a w, the FIB backup and the belief updates of a model
+  /// with factors run (ir/dbn_choice.hpp; docs/point-solvers.md, "Factored models"). The
+  /// results agree to rounding.
+  std::string kernels = "auto";
 };
 
 /// Bounded policy iteration's schedule (solve/controller/bpi.hpp). Tolerances are relative to

@@ -11,7 +11,7 @@
 namespace ipomdpc::solve::point {
 
 BeliefSetState::BeliefSetState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
-    : pm_(m, PointThreads(opts)), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
+    : pm_(m, PointThreads(opts), PointKernels(opts)), stop_(stop), upper_(Eigen::VectorXd::Zero(m.num_states()), {}), progress_(opts.progress),
       observer_(opts.point.observer), finish_(opts.point.finish_seconds) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   Add(SparseBelief::FromDense(m.start));
@@ -64,9 +64,11 @@ void BeliefSetState::ReportProgress(const std::string& solver, bool force) {
 }
 
 SolveResult BeliefSetState::Finish(const std::string& solver, int iterations, bool converged) {
-  return FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
+  SolveResult res = FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
                    Lower(0), Upper(0), std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())),
                    stop_, finish_, [&] { ReportProgress(solver, true); });
+  pm_.ReportKernels(&res.stats);
+  return res;
 }
 
 }  // namespace ipomdpc::solve::point

@@ -21,7 +21,7 @@ Eigen::VectorXd CornerMax(const std::vector<Eigen::VectorXd>& v) {
 
 SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
     : m_(m),
-      pm_(m, PointThreads(opts)),
+      pm_(m, PointThreads(opts), PointKernels(opts)),
       stop_(stop),
       precision_(opts.point.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),
@@ -171,9 +171,11 @@ void SearchState::ReportProgress(const std::string& solver, bool force) {
 }
 
 SolveResult SearchState::Finish(const std::string& solver, int iterations, bool converged) {
-  return FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
+  SolveResult res = FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
                    Lower(root()), Upper(root()), std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())),
                    stop_, finish_, [&] { ReportProgress(solver, true); });
+  pm_.ReportKernels(&res.stats);
+  return res;
 }
 
 SawtoothUpperBound InitSearchBounds(const PointModel& pm, const ir::Model& m, const StopControl& stop,

@@ -54,6 +54,7 @@ struct InitialBounds {
   int fib_iterations = 0, blind_iterations = 0;
   double fib_residual = 0, blind_residual = 0;
 };
-InitialBounds ComputeInitialBounds(const ir::Model& m, const StopControl* stop = nullptr, int threads = 1);
+InitialBounds ComputeInitialBounds(const ir::Model& m, const StopControl* stop = nullptr, int threads = 1,
+                                   ir::KernelMode kernels = ir::KernelMode::kAuto);
 
 }  // namespace ipomdpc::solve::point

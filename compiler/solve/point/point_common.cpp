@@ -46,6 +46,10 @@ int PointThreads(const SolverOptions& opts) {
   return ResolveThreads(opts.threads);
 }
 
+ir::KernelMode PointKernels(const SolverOptions& opts) {
+  return ir::ParseKernelMode(opts.point.kernels).value_or(ir::KernelMode::kAuto);
+}
+
 std::optional<diag::Diagnostic> CheckPointModel(const ir::Model& m) {
   if (!(m.discount < 1.0))
     return diag::Error("the point-based solvers need a discount below 1 (model '" + m.name +
