@@ -112,7 +112,7 @@ diag::Expected<SolveResult> SolveFullyObservable(const ir::Model& m, const Solve
   vf.closed = true;
   st.peak_vectors = A;
   st.interrupted = StopControl::Interrupted();
-  st.timed_out = !st.converged && stop.TimedOut();
+  st.timed_out = !st.converged && !st.interrupted && stop.TimedOut();
   st.seconds = stop.Elapsed();
   progress.Report(fmt::format("mdp: {} after {} sweeps, residual {:.3e}, {:.2f} s",
                               st.converged ? "converged" : "stopped", st.iterations, st.bellman_residual, st.seconds),
