@@ -9,6 +9,7 @@ namespace {
 using fixture::Action;
 using fixture::Observation;
 
+#ifndef IPOMDP_FALLBACK_KEEP_ACTION
 TEST(GraphRuntime, StepsAndFallsBack) {
   ipomdp::graph_runtime<fixture::Policy> r;
   EXPECT_EQ(r.node(), 0);
@@ -31,6 +32,7 @@ TEST(GraphRuntime, StepsAndFallsBack) {
   EXPECT_EQ(ipomdp::graph_runtime<fixture::Policy>::successor(9, 0), 9);
   EXPECT_EQ(ipomdp::graph_runtime<fixture::Policy>::action_of(9), Action::follow);
 }
+#endif
 
 template <typename B>
 void CheckBelief(double one) {
@@ -52,5 +54,50 @@ TEST(BeliefRuntime, FloatAndFixed) {
   CheckBelief<fixture::Belief<float, 0>>(1.0);
   CheckBelief<fixture::Belief<std::int32_t, 16>>(65536.0);
 }
+
+// The fixture started in state 1, where vector 1 (seize) is best.
+template <typename Scalar, unsigned F>
+struct StartsInState1 : fixture::Belief<Scalar, F> {
+  using Base = fixture::Belief<Scalar, F>;
+  static constexpr Scalar kStart1[2] = {Scalar(0), Base::kOne};
+  static constexpr const Scalar* start_belief = kStart1;
+};
+
+// A failed step returns an action, which the caller executes: action() must be that action,
+// since the next update is computed for action() (before the fix, action() stayed seize while
+// step() had returned follow).
+template <typename B>
+void CheckFailedStepAction() {
+  ipomdp::belief_runtime<B> r;
+  ASSERT_EQ(r.action(), Action::seize);
+  const Action returned = r.step_index(77);  // out of range
+  EXPECT_FALSE(r.last_step_ok());
+  EXPECT_EQ(r.action(), returned);
+#ifdef IPOMDP_FALLBACK_KEEP_ACTION
+  EXPECT_EQ(returned, Action::seize);  // the current action, kept
+#else
+  EXPECT_EQ(returned, Action::follow);  // the safe action
+  EXPECT_EQ(r.step(Observation::alarm), Action::seize);  // the belief was kept: state 1
+  EXPECT_TRUE(r.last_step_ok());
+#endif
+  r.reset();
+  const Action impossible = r.step(Observation::unknown);  // probability 0: the same rule
+  EXPECT_FALSE(r.last_step_ok());
+  EXPECT_EQ(r.action(), impossible);
+}
+
+TEST(BeliefRuntime, FailedStepBecomesTheAction) {
+  CheckFailedStepAction<StartsInState1<float, 0>>();
+  CheckFailedStepAction<StartsInState1<std::int32_t, 16>>();
+}
+
+#ifdef IPOMDP_FALLBACK_KEEP_ACTION
+TEST(GraphRuntime, FallbackKeepsTheAction) {
+  ipomdp::graph_runtime<fixture::Policy> r;
+  EXPECT_EQ(r.step(Observation::alarm), Action::seize);  // 0 -> 1
+  EXPECT_EQ(r.step_index(200), Action::seize);           // kept, not the safe action (follow)
+  EXPECT_FALSE(r.last_step_ok());
+}
+#endif
 
 }  // namespace

@@ -10,7 +10,9 @@
 // is float (fraction_bits == 0) or a Q(31-F).F fixed-point value in std::int32_t (fraction_bits F).
 //
 // Fallback: an out-of-range observation, or one the model gives probability 0 after the last
-// action, keeps the belief and returns the safe action; last_step_ok() reports false.
+// action, keeps the belief and returns the safe action (with IPOMDP_FALLBACK_KEEP_ACTION the
+// current action), which becomes action(): the next update is computed for the action that was
+// executed. last_step_ok() reports false.
 #ifndef IPOMDP_BELIEF_HPP_INCLUDED
 #define IPOMDP_BELIEF_HPP_INCLUDED
 
@@ -109,9 +111,13 @@ class belief_runtime {
   using ops = detail::scalar_ops<scalar_type, P::fraction_bits>;
   using acc = typename ops::acc;
 
+  // The returned action is the one the caller executes: the next belief update assumes it.
   action_type fail() noexcept {
     ok_ = false;
-    return P::safe_action;
+#ifndef IPOMDP_FALLBACK_KEEP_ACTION
+    action_ = P::safe_action;
+#endif
+    return action_;
   }
 
   action_type choose() noexcept {

@@ -5,27 +5,18 @@
 #define IPOMDP_CONFIG_HPP_INCLUDED
 
 // IPOMDP_NO_PROFILE         - define to skip looking for "ipomdp_profile.h".
-// IPOMDP_ASSERT(cond)       - internal invariant check; empty by default (release firmware).
 // IPOMDP_NO_TABLE_CHECK     - define to skip the compile-time check of every generated table
 //                             entry (for very large tables that exceed constexpr step limits).
-// IPOMDP_FALLBACK_KEEP_ACTION - define to make an out-of-range observation return the current
-//                             node's action instead of the policy's safe action (node kept either way).
+// IPOMDP_FALLBACK_KEEP_ACTION - define to make a failed step (an out-of-range observation; in the
+//                             belief runtime also one of probability 0) return the current action
+//                             instead of the policy's safe action (node or belief kept either way).
 // IPOMDP_NO_FLOAT           - define on targets without floating point: the belief runtime then
 //                             only accepts fixed-point tables.
-// IPOMDP_FIXED_FRACTION_BITS - fraction bits of ipomdp::fixed_t (default 16: Q15.16 in int32_t).
 
 #if !defined(IPOMDP_NO_PROFILE) && defined(__has_include)
 #if __has_include("ipomdp_profile.h")
 #include "ipomdp_profile.h"
 #endif
-#endif
-
-#ifndef IPOMDP_ASSERT
-#define IPOMDP_ASSERT(cond) ((void)0)
-#endif
-
-#ifndef IPOMDP_FIXED_FRACTION_BITS
-#define IPOMDP_FIXED_FRACTION_BITS 16
 #endif
 
 #endif  // IPOMDP_CONFIG_HPP_INCLUDED
