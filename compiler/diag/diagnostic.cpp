@@ -47,6 +47,21 @@ Diagnostic Warning(Location loc, std::string name, std::string message) {
 Diagnostic Note(Location loc, std::string message) {
   return Diagnostic{Severity::kNote, std::move(loc), std::move(message), {}, {}};
 }
+Diagnostic UsageError(Location loc, std::string message) {
+  Diagnostic d = Error(std::move(loc), std::move(message));
+  d.usage = true;
+  return d;
+}
+Diagnostic UsageError(std::string message) { return UsageError(Location{}, std::move(message)); }
+
+const std::vector<std::string>& WarningNames() {
+  // Every name a diag::Warning(loc, NAME, ...) of the compiler uses (diagnostic_test checks the
+  // sources against this list).
+  static const std::vector<std::string> names{
+      "define-ignored",   "missing-rewards", "never-observed", "pomdpx-uniform-belief", "renormalized",
+      "start-state-index", "unreachable-state", "unused-let",   "unused-parameter",      "zmdp-extension"};
+  return names;
+}
 
 namespace {
 
@@ -114,19 +129,22 @@ std::string Render(const Diagnostic& d) {
 }
 
 std::string DidYouMean(std::string_view name, const std::vector<std::string>& candidates) {
+  // Optimal string alignment: Levenshtein plus the transposition of two adjacent characters
+  // ("hlep" -> "help" is one edit), over three rows of the table.
   auto distance = [](std::string_view a, std::string_view b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    std::vector<size_t> before(b.size() + 1), prev(b.size() + 1), row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
     for (size_t i = 1; i <= a.size(); ++i) {
-      size_t diag = row[0];
       row[0] = i;
       for (size_t j = 1; j <= b.size(); ++j) {
-        size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        diag = up;
+        row[j] = std::min({prev[j] + 1, row[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+          row[j] = std::min(row[j], before[j - 2] + 1);
       }
+      std::swap(before, prev);
+      std::swap(prev, row);
     }
-    return row[b.size()];
+    return prev[b.size()];
   };
   size_t limit = std::max<size_t>(1, name.size() / 3);
   const std::string* best = nullptr;
@@ -171,6 +189,19 @@ Expected<std::shared_ptr<const SourceFile>> ReadSourceFile(const std::string& pa
   std::fclose(f);
   if (failed) return Error("cannot read '" + path + "'");
   return std::make_shared<const SourceFile>(path, std::move(text));
+}
+
+std::optional<Diagnostic> CheckWritable(const std::string& path, const std::string& what) {
+  const auto fail = [&](const std::string& why) { return Error(what + " " + path + ": " + why); };
+  if (path.empty()) return fail("empty file name");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return fail("is a directory");
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  if (::stat(dir.c_str(), &st) != 0) return fail("directory '" + dir + "' does not exist");
+  if (!S_ISDIR(st.st_mode)) return fail("'" + dir + "' is not a directory");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) return fail("directory '" + dir + "' is not writable");
+  return std::nullopt;
 }
 
 std::optional<Diagnostic> WriteFileAtomically(const std::string& path, std::string_view content) {

@@ -49,19 +49,30 @@ struct Diagnostic {
   std::string warning_name;
   /// Further diagnostics attached to this one ("note: previously defined here").
   std::vector<Diagnostic> notes;
+  /// The command line is wrong, not the model (a bad -D value, an unknown --safe-action): the
+  /// driver exits with its usage status (2).
+  bool usage = false;
 };
 
 Diagnostic Error(Location loc, std::string message);
 Diagnostic Error(std::string message);  // no location: "ipomdpc: error: ..."
 Diagnostic Warning(Location loc, std::string name, std::string message);
 Diagnostic Note(Location loc, std::string message);
+/// An error in the command line (Diagnostic::usage set).
+Diagnostic UsageError(Location loc, std::string message);
+Diagnostic UsageError(std::string message);
+
+/// The name of every named warning (-Wno-NAME, -Werror=NAME), sorted.
+const std::vector<std::string>& WarningNames();
 
 /// Renders one diagnostic (and its notes) with source line and caret. Lines longer than
 /// 120 columns are cut around the caret. Tabs in the prefix are kept so the caret lines up.
 std::string Render(const Diagnostic& d);
 
-/// "did you mean 'x'?" for an unknown name, or empty when nothing is close enough
-/// (Levenshtein distance at most max(1, len/3), as ninja's SpellcheckString).
+/// "did you mean 'x'?" for an unknown name, or empty when nothing is close enough: edit distance
+/// (insertions, deletions, substitutions and transpositions of adjacent characters: optimal
+/// string alignment) at most max(1, len/3), as ninja's SpellcheckString. Every "did you mean"
+/// of the compiler and the command line comes from here.
 std::string DidYouMean(std::string_view name, const std::vector<std::string>& candidates);
 
 /// A result that is either a value or an error diagnostic. [[nodiscard]] so it can't be ignored.
@@ -110,5 +121,10 @@ Expected<std::shared_ptr<const SourceFile>> ReadSourceFile(const std::string& pa
 /// Writes `content` to `path` through a temporary file in the same folder and a rename, so a
 /// reader never sees a half-written file. Does nothing when the file already has this content.
 std::optional<Diagnostic> WriteFileAtomically(const std::string& path, std::string_view content);
+
+/// Checks, before any work, that WriteFileAtomically(path, ...) can succeed: the folder exists,
+/// is a folder and is writable, and `path` is not a folder. `what` names the option in the
+/// message ("-o").
+std::optional<Diagnostic> CheckWritable(const std::string& path, const std::string& what);
 
 }  // namespace ipomdpc::diag

@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
 namespace ipomdpc::diag {
 namespace {
 
@@ -53,6 +59,40 @@ TEST(Diagnostic, DidYouMean) {
   EXPECT_EQ(DidYouMean("lisen", names), "did you mean 'listen'?");
   EXPECT_EQ(DidYouMean("open-rigth", names), "did you mean 'open-right'?");
   EXPECT_EQ(DidYouMean("zzzzzz", names), "");
+}
+
+// A transposition of two adjacent letters is one edit: "hlep" is 1 from "help" (Levenshtein: 2,
+// over the limit of max(1, 4/3) = 1), "humna" 1 from "human".
+TEST(Diagnostic, DidYouMeanCountsTranspositionsAsOneEdit) {
+  EXPECT_EQ(DidYouMean("hlep", {"help", "idle"}), "did you mean 'help'?");
+  EXPECT_EQ(DidYouMean("humna", {"human", "robot"}), "did you mean 'human'?");
+  EXPECT_EQ(DidYouMean("slove", {"solve", "check"}), "did you mean 'solve'?");
+  EXPECT_EQ(DidYouMean("ab", {"ba"}), "did you mean 'ba'?");
+  EXPECT_EQ(DidYouMean("abc", {"cab"}), "");  // two edits
+}
+
+TEST(Diagnostic, UsageErrorsAreMarked) {
+  EXPECT_TRUE(UsageError("bad -D").usage);
+  EXPECT_FALSE(Error("bad model").usage);
+}
+
+// Every warning name the compiler's sources report (diag::Warning(loc, "NAME", ...)) is in
+// WarningNames(), which -Wno-NAME and -Werror=NAME are checked against, and nothing else is.
+TEST(Diagnostic, WarningNamesListEveryWarningOfTheSources) {
+  namespace fs = std::filesystem;
+  std::set<std::string> used;
+  const std::regex call(R"re(Warning\(([^;"]*)"([a-z]+(-[a-z]+)*)")re");
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(IPOMDPC_SOURCE_DIR) / "compiler")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".cpp" || name.find("_test.cpp") != std::string::npos) continue;
+    std::ifstream in(e.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string src = text.str();
+    for (std::sregex_iterator it(src.begin(), src.end(), call), end; it != end; ++it) used.insert((*it)[2]);
+  }
+  const std::set<std::string> listed(WarningNames().begin(), WarningNames().end());
+  EXPECT_EQ(used, listed);
 }
 
 TEST(Diagnostic, SinkPromotesAndIgnoresWarnings) {

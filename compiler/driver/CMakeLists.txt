@@ -4,6 +4,7 @@ add_executable(ipomdpc
   main.cpp
   load.cpp
   solver_flags.cpp
+  validators.cpp
   summary.cpp
   cmd_check.cpp
   cmd_info.cpp

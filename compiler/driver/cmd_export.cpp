@@ -1,6 +1,7 @@
 // `ipomdpc export MODEL --format pomdp|pomdpx -o FILE`: write a model in another format (atomically).
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
+#include "driver/validators.hpp"
 #include "emit/pomdp_writer.hpp"
 #include "emit/pomdpx_writer.hpp"
 
@@ -14,7 +15,7 @@ void AddExportCommand(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--format", args->format, "Output format (default: pomdpx for a .pomdpx output, else pomdp)")
-      ->check(CLI::IsMember({"pomdp", "pomdpx"}));
+      ->check(OneOf("format", {"pomdp", "pomdpx"}));
   cmd->add_option("-o,--output", args->output, "Output file ('-' for stdout)")->required();
   AddModelFlags(cmd, args->model, "MODEL");
   cmd->callback([args] {

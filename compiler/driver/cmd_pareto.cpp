@@ -17,6 +17,7 @@
 #include "core/stop.hpp"
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
+#include "driver/validators.hpp"
 #include "pipeline/pareto.hpp"
 
 namespace ipomdpc::driver {
@@ -78,13 +79,13 @@ void AddParetoCommand(CLI::App& app) {
   cmd->add_option("--max-nodes", c->budgets, "Node budgets, comma-separated")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(Positive(true));
   cmd->add_flag("--no-nlp", c->no_nlp, "Bounded policy iteration only (no Ipopt refinement)");
   cmd->add_option("--restarts", c->restarts, "NLP restarts per budget")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(Positive(true));
   cmd->add_option("--time-limit", c->time_limit, "Seconds per budget (best result so far when reached)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--seed", c->seed, "Root seed (NLP restarts)")->capture_default_str();
   cmd->add_flag("--progress", c->progress, "Progress lines on stderr even when it is not a terminal");
   cmd->add_flag("--json", c->json, "Print JSON: a list of {nodes, value, ...}");

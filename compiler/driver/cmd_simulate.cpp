@@ -12,6 +12,7 @@
 
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
+#include "driver/validators.hpp"
 #include "ir/model.hpp"
 #include "core/evaluate.hpp"
 #include "policy/policy_file.hpp"
@@ -84,15 +85,15 @@ void AddSimulateCommand(CLI::App& app) {
                   "Policy: .json (graph or alpha vectors), .alpha, .pg (with its .alpha) or SARSOP .policy")
       ->required()
       ->type_name("FILE");
-  cmd->add_option("--runs", c->sim.runs, "Number of runs")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--runs", c->sim.runs, "Number of runs")->capture_default_str()->check(Positive(true));
   cmd->add_option("--steps", c->sim.steps, "Steps per run")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative(true));
   cmd->add_option("--seed", c->sim.seed, "Root seed (run i uses a seed derived from it)")
       ->capture_default_str();
   cmd->add_option("--threads", c->sim.threads, "Worker threads (0: all cores); results do not depend on it")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative(true));
   cmd->add_flag("--json", c->json, "Print JSON");
   AddModelFlags(cmd, c->model, "model");
   cmd->callback([c] { SetExitCode(Run(*c)); });

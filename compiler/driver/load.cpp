@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "driver/commands.hpp"
+#include "driver/validators.hpp"
 
 namespace ipomdpc::driver {
 
@@ -11,7 +12,7 @@ void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& position
   pipeline::LoadOptions& opts = flags.load;
   cmd->add_option("--tolerance", opts.tolerance, "How far a probability row may be from summing to 1")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_flag("--renormalize", opts.renormalize,
                 "Rescale rows that are off by at most 1e-2 (warning per row) instead of failing");
   cmd->add_option_function<std::vector<std::string>>(
@@ -33,7 +34,8 @@ void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& position
       ->type_name("SIZE");
   cmd->add_option("-W", opts.warning_flags,
                   "-Werror: warnings are errors; -Werror=NAME: this one (e.g. unreachable-state); -Wno-NAME: silence it")
-      ->type_name("FLAG");
+      ->type_name("FLAG")
+      ->check(WarningFlag());
   std::vector<std::string> stages{"ast", "ir"};
   if (policy_dump) stages.push_back("policy");
   cmd->add_option("--dump", flags.dump,
@@ -41,7 +43,7 @@ void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& position
                               "syntax tree), ir (the model)") +
                       (policy_dump ? ", policy (the certified policy graph)" : ""))
       ->type_name("STAGE")
-      ->check(CLI::IsMember(stages));
+      ->check(OneOf("stage", stages));
 }
 
 void AddReportFlags(CLI::App* cmd, ReportFlags& flags) {
@@ -79,7 +81,7 @@ void PrintDiagnostics(const diag::Sink& sink) {
 
 int ReportError(const diag::Diagnostic& d) {
   std::fputs(diag::Render(d).c_str(), stderr);
-  return kExitBadModel;
+  return d.usage ? kExitUsage : kExitBadModel;
 }
 
 }  // namespace ipomdpc::driver

@@ -53,7 +53,8 @@ std::optional<ir::Model> LoadForCommand(const ModelFlags& flags, int* exit_code)
 
 /// Prints every diagnostic in `sink` to stderr (diag::Render).
 void PrintDiagnostics(const diag::Sink& sink);
-/// Prints one error to stderr and returns kExitBadModel, for `return SetExitCode(...)`.
+/// Prints one error to stderr and returns its exit code, for `return SetExitCode(...)`:
+/// kExitUsage for a usage error (diag::Diagnostic::usage), else kExitBadModel.
 int ReportError(const diag::Diagnostic& d);
 
 }  // namespace ipomdpc::driver

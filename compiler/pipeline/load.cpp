@@ -30,7 +30,7 @@ std::optional<diag::Diagnostic> ApplyWarningFlags(const std::vector<std::string>
     if (w == "error") sink.PromoteAllWarnings();
     else if (w.rfind("error=", 0) == 0 && w.size() > 6) sink.PromoteWarning(w.substr(6));
     else if (w.rfind("no-", 0) == 0 && w.size() > 3) sink.IgnoreWarning(w.substr(3));
-    else return diag::Error("-W" + w + ": expected -Werror, -Werror=NAME or -Wno-NAME");
+    else return diag::UsageError("-W" + w + ": expected -Werror, -Werror=NAME or -Wno-NAME");
   }
   return std::nullopt;
 }
@@ -96,6 +96,11 @@ diag::Expected<ir::Model> LoadModel(const std::string& path, const LoadOptions& 
   if (auto e = ApplyWarningFlags(opts.warning_flags, sink)) return *e;
   const std::string ext = LowerExtension(path);
   diag::Expected<ir::Model> model = diag::Error("");
+  if ((ext == "pomdp" || ext == "pomdpx") && !opts.defines.empty())
+    sink.Report(diag::Warning({}, "define-ignored",
+                              "-D " + opts.defines.front().first + "=" + opts.defines.front().second + ": '" + path +
+                                  "' is a " + (ext == "pomdpx" ? "POMDPX" : "Cassandra") +
+                                  " model, which has no parameters (only .ipomdp models do); -D is ignored"));
   if (ext == "pomdp") {
     model = LoadCassandra(path, opts, sink, dumps);
   } else if (ext == "pomdpx") {

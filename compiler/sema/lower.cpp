@@ -556,7 +556,7 @@ diag::Expected<ir::Model> LoadIpomdpFile(const std::string& path, const LowerOpt
 diag::Expected<Define> ParseDefine(const std::string& arg) {
   size_t eq = arg.find('=');
   if (eq == std::string::npos || eq == 0)
-    return diag::Error("-D " + arg + ": expected name=value");
+    return diag::UsageError("-D " + arg + ": expected name=value");
   return Define{arg.substr(0, eq), arg.substr(eq + 1)};
 }
 

@@ -101,7 +101,7 @@ class Resolver {
       std::string msg = "-D " + d.name + "=" + d.value + ": the model has no parameter '" + d.name + "'";
       std::string hint = diag::DidYouMean(d.name, cands);
       if (!hint.empty()) msg += "; " + hint;
-      throw ResolveError{diag::Error(msg)};
+      throw ResolveError{diag::UsageError(msg)};
     }
     for (const auto& prm : f_.params) {
       DeclareGlobal(prm.name, "param");
@@ -119,13 +119,13 @@ class Resolver {
         if (type.kind == Type::kBool) {
           if (def->value == "true" || def->value == "1") value = 1;
           else if (def->value == "false" || def->value == "0") value = 0;
-          else throw ResolveError{diag::Error(where + ": parameter '" + def->name + "' is a bool; give true or false")};
+          else throw ResolveError{diag::UsageError(where + ": parameter '" + def->name + "' is a bool; give true or false")};
         } else {
           double x;
           if (!ParseNumber(def->value, x))
-            throw ResolveError{diag::Error(where + ": '" + def->value + "' is not a number")};
+            throw ResolveError{diag::UsageError(where + ": '" + def->value + "' is not a number")};
           if (type.kind == Type::kInt && !IsIntegral(x))
-            throw ResolveError{diag::Error(where + ": parameter '" + def->name + "' is an integer")};
+            throw ResolveError{diag::UsageError(where + ": parameter '" + def->name + "' is an integer")};
           value = x;
         }
       }
@@ -136,8 +136,9 @@ class Resolver {
         if (value < lo.value || value > hi.value) {
           std::string range = "[" + ir::FormatDouble(lo.value) + ", " + ir::FormatDouble(hi.value) + "]";
           if (from_define)
-            Fail(prm.name.loc, "parameter '" + prm.name.text + "' = " + ir::FormatDouble(value) +
-                                   " (set by -D) is outside its range " + range);
+            throw ResolveError{diag::UsageError(prm.name.loc, "parameter '" + prm.name.text + "' = " +
+                                                                  ir::FormatDouble(value) + " (set by -D) is outside its range " +
+                                                                  range)};
           Fail(prm.value->loc, "parameter '" + prm.name.text + "' = " + ir::FormatDouble(value) +
                                    " is outside its range " + range);
         }

@@ -512,7 +512,14 @@ class Parser {
   void ParseEntries() {
     for (;;) {
       const Token& t = tok();
-      if (t.kind == Tok::kEnd) return;
+      if (t.kind == Tok::kEnd) {
+        // pomdp-solve crashes on such a file; it is most often one cut short.
+        if (last_R_ == kNoOffset)
+          sink_.Report(diag::Warning(Loc(t.offset), "missing-rewards",
+                                     "no 'R:' entries: every reward of the model is 0 (was the file cut short "
+                                     "before its rewards?)"));
+        return;
+      }
       if (t.kind == Tok::kIdent) {
         if (t.text == "T") {
           ParseMatrixEntry(true);
