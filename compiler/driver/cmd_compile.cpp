@@ -19,12 +19,14 @@
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
 #include "driver/solver_flags.hpp"
+#include "driver/validators.hpp"
 #include "emit/depfile.hpp"
 #include "emit/emitters.hpp"
 #include "emit/golden_check.hpp"
 #include "emit/trace_emitter.hpp"
 #include "pipeline/pipeline.hpp"
 #include "policy/policy_file.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::driver {
 namespace {
@@ -45,6 +47,7 @@ pipeline::Options OptionsOf(const CompileCommand& c) {
   pipeline::Options o;
   o.solver = c.solver.Options();
   o.merge_tolerance = c.solver.MergeTolerance();
+  o.merge_within_gap = c.solver.MergeWithinGap();
   o.dumps = DumpsOf(c.model);
   pipeline::EmitSettings e = c.emit;
   e.format = emit::EmitterNamed(c.format)->format;  // --format is checked against FormatNames()
@@ -70,7 +73,9 @@ int WriteOutputs(CompileCommand& c, const ir::Model& model, const pipeline::Resu
       return kExitBadModel;
     }
   }
-  if (!c.output.empty())
+  if (c.output == "-")
+    std::fwrite(result.text.data(), 1, result.text.size(), stdout);
+  else if (!c.output.empty())
     if (auto err = diag::WriteFileAtomically(c.output, result.text)) return ReportError(*err);
   if (!c.save_policy.empty())
     if (auto err = diag::WriteFileAtomically(c.save_policy, result.policy_json)) return ReportError(*err);
@@ -91,14 +96,32 @@ int WriteOutputs(CompileCommand& c, const ir::Model& model, const pipeline::Resu
   return kExitOk;
 }
 
+// Every output is checked before any work (its folder exists and is writable); '-' is stdout,
+// for -o only.
+int CheckOutputs(const CompileCommand& c) {
+  const std::pair<std::string, const std::string*> outputs[] = {
+      {"-o", &c.output}, {"--save-policy", &c.save_policy}, {"--depfile", &c.depfile}, {"--trace", &c.trace}};
+  for (const auto& out : outputs) {
+    const std::string& path = *out.second;
+    if (path.empty() || (path == "-" && out.first == "-o")) continue;
+    if (path == "-") return ReportError(diag::UsageError(out.first + " -: only -o writes to stdout ('-')"));
+    if (auto err = diag::CheckWritable(path, out.first)) return ReportError(*err);
+  }
+  return kExitOk;
+}
+
 int Run(CompileCommand& c) {
   if (c.output.empty() && c.check.empty() && c.trace.empty() && c.model.dump.empty()) {
-    ReportError(diag::Error("compile: give -o FILE or --check GOLDEN"));
+    ReportError(diag::Error("compile: give -o FILE (- for stdout) or --check GOLDEN"));
     return kExitUsage;
   }
+  if (int bad = CheckOutputs(c)) return bad;
   int exit_code = kExitOk;
   auto model = LoadForCommand(c.model, &exit_code);
   if (!model) return exit_code;
+  if (auto safe = pipeline::ResolveSafeAction(*model, c.emit.safe_action); !safe) return ReportError(safe.error());
+  if (c.policy.empty() && c.model.dump.empty())
+    std::fputs(c.solver.DefaultsNote(solve::DefaultSolverFor(*model, c.solver.Options().horizon)).c_str(), stderr);
   pipeline::Options o = OptionsOf(c);
   std::optional<policy::PolicyJson> from_file;
   if (!c.policy.empty()) {
@@ -112,7 +135,12 @@ int Run(CompileCommand& c) {
   if (!result) return ReportError(result.error());
   if (!result->notes.empty()) std::fputs(result->notes.c_str(), stderr);
   if (result->ended_after_dump) return kExitOk;
-  return WriteOutputs(c, *model, *result);
+  // A run cut short (time limit, Ctrl-C) writes nothing unless asked: a build must not take a
+  // half-solved policy for an up-to-date one.
+  const int cut = ReportCut(c.solver, *result, *model, c.output.empty() ? "the outputs" : "the header");
+  if (cut != kExitOk && !c.solver.write_partial) return cut;
+  if (int written = WriteOutputs(c, *model, *result)) return written;
+  return cut;
 }
 
 }  // namespace
@@ -120,18 +148,18 @@ int Run(CompileCommand& c) {
 void AddCompileCommand(CLI::App& app) {
   auto c = std::make_shared<CompileCommand>();
   CLI::App* cmd = app.add_subcommand("compile", "Compile a model into a policy header (C++/C) or a policy graph (JSON/DOT)");
-  cmd->add_option("-o,--output", c->output, "Output file (written atomically, only when its content changes)")->type_name("FILE");
-  cmd->add_option("--format", c->format, "Output format")->capture_default_str()->check(CLI::IsMember(emit::FormatNames()));
+  cmd->add_option("-o,--output", c->output, "Output file (written atomically, only when its content changes; - for stdout)")->type_name("FILE");
+  cmd->add_option("--format", c->format, "Output format")->capture_default_str()->check(OneOf("format", emit::FormatNames()));
   cmd->add_option("--namespace", c->emit.name_space, "C++ namespace of the generated code (default: the model name)");
   cmd->add_option("--runtime", c->runtime, "graph: policy-graph tables; belief: alpha vectors and the belief update")
-      ->capture_default_str()->check(CLI::IsMember({"graph", "belief"}));
+      ->capture_default_str()->check(OneOf("runtime", {"graph", "belief"}));
   cmd->add_option("--belief-scalar", c->scalar, "--runtime belief: float or fixed (Q15.16 in int32_t)")
-      ->capture_default_str()->check(CLI::IsMember({"float", "fixed"}));
+      ->capture_default_str()->check(OneOf("belief scalar", {"float", "fixed"}));
   cmd->add_option("--safe-action", c->emit.safe_action, "Action returned for an out-of-range observation (default: the first)");
   cmd->add_option("--layout", c->layout,
                   "Tables: auto (fastest within 1.2 x the information bound + 16 bytes), aligned, packed, "
                   "rows (packed, successor rows start on bytes)")
-      ->capture_default_str()->check(CLI::IsMember({"auto", "aligned", "packed", "rows"}));
+      ->capture_default_str()->check(OneOf("layout", {"auto", "aligned", "packed", "rows"}));
   cmd->add_option("--check", c->check, "Compare with this golden file instead of (or besides) writing: exact for tables, "
                                        "within --check-tolerance for values")->type_name("GOLDEN");
   cmd->add_option("--check-abs", c->check_abs, "Absolute tolerance for values under --check")->capture_default_str();

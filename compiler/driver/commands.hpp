@@ -1,7 +1,9 @@
 #pragma once
 // Subcommands of `ipomdpc`. Each lives in its own cmd_*.cpp and registers itself on the app.
-// A command's callback returns the process exit code: 0 ok, 1 bad model or failed run,
-// 2 bad usage (CLI11 reports its own usage errors with 2 too).
+// A command's callback returns the process exit code: 0 ok (a complete result), 1 bad model or
+// failed run, 2 bad usage (CLI11 reports its own usage errors with 2 too), 3 a run cut short by
+// its time limit (solve, compile: its best policy is certified, written only with
+// --write-partial), 130 interrupted by SIGINT (likewise).
 
 #include <CLI/CLI.hpp>
 
@@ -11,6 +13,8 @@ namespace ipomdpc::driver {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadModel = 1;
 inline constexpr int kExitUsage = 2;
+inline constexpr int kExitPartial = 3;       ///< the time limit cut the run short
+inline constexpr int kExitInterrupted = 130;  ///< SIGINT (128 + 2), as shells expect
 
 /// Sets the exit code a command's callback produced; main returns it.
 void SetExitCode(int code);

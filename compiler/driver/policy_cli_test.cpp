@@ -91,13 +91,25 @@ TEST(MergeTolerance, LargerThanTheSpreadCollapsesTigerAndReportsTheExactLoss) {
   EXPECT_GT(merged["value_lost_by_merge"].get<double>(), 39.0);
 }
 
-TEST(MergeTolerance, ZeroLosesNothing) {
+// --merge-tolerance 0 keeps the graph whole (issue 16): no merge at all, nothing reported; on a
+// point-based solve, where the default merges within the solver's gap, the graph is the whole one.
+TEST(MergeTolerance, ZeroKeepsTheGraphWhole) {
   nlohmann::json j = SolveJson("tiger.95.POMDP", "--merge-tolerance 0");
-  ASSERT_TRUE(j["value_lost_by_merge"].is_number()) << j.dump(2);
-  EXPECT_EQ(j["merge_tolerance"], 0.0);
+  EXPECT_FALSE(j.contains("value_lost_by_merge")) << j.dump(2);
   EXPECT_EQ(j["policy_graph_nodes"], 5);
-  EXPECT_NEAR(j["value_lost_by_merge"].get<double>(), 0.0, 1e-9);
   EXPECT_NEAR(j["certified_value"].get<double>(), 19.371368, 1e-5);
+  const auto sarsop = [](const std::string& extra) {
+    CliRun r = Ipomdpc("solve " + kPomdp + "4x3.95.POMDP --solver sarsop --json -q " + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+  };
+  nlohmann::json whole = sarsop("--merge-tolerance 0");
+  nlohmann::json merged = sarsop("");
+  EXPECT_FALSE(whole.contains("value_lost_by_merge")) << whole.dump(2);
+  ASSERT_TRUE(merged["value_lost_by_merge"].is_number()) << merged.dump(2);
+  EXPECT_EQ(merged["policy_graph_nodes_before_merge"], whole["policy_graph_nodes"]);
+  EXPECT_LT(merged["policy_graph_nodes"].get<int>(), whole["policy_graph_nodes"].get<int>());
+  EXPECT_LE(merged["merge_tolerance"].get<double>(), 1e-3);  // the gap, at most the precision
 }
 
 TEST(MergeTolerance, SolveTextSaysItOnce) {

@@ -92,7 +92,13 @@ nlohmann::ordered_json SolveSummaryJson(const core::SolveResult& r, const ir::Mo
 }
 
 std::string WriteValueFunctionJson(const core::SolveResult& r, const ir::Model& m) {
-  nlohmann::ordered_json j = SolveSummaryJson(r, m, false);
+  // "format" first, so that `simulate --policy` and `compile --policy` read it
+  // (policy/graph_json.hpp, schema "ipomdpc-solve": the vectors in the model's sense).
+  nlohmann::ordered_json j;
+  j["format"] = "ipomdpc-solve";
+  j["version"] = 1;
+  const nlohmann::ordered_json summary = SolveSummaryJson(r, m, false);
+  for (auto it = summary.begin(); it != summary.end(); ++it) j[it.key()] = it.value();
   nlohmann::ordered_json vecs = nlohmann::ordered_json::array();
   for (const auto& v : r.value_function.vectors) {
     nlohmann::ordered_json e;

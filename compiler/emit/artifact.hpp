@@ -45,6 +45,10 @@ struct Artifact {
   /// When the exact evaluation was cut by the time limit: [lower, upper] on the graph's value at
   /// b0 (policy::Certified::value_bounds), certified_value unset. JSON only.
   std::optional<std::pair<double, double>> certified_value_bounds;
+  /// The run ended on its own (pipeline::Result::complete); else `cut_by` says what stopped it
+  /// ("the time limit", "an interrupt"). Every output records it.
+  bool complete = true;
+  std::string cut_by;
   EmitOptions options;
 };
 

@@ -76,6 +76,8 @@ diag::Expected<std::string> EmitJson(const Artifact& a) {
   nlohmann::ordered_json j = policy::PolicyGraphJson(m, g, "ipomdpc " + a.options.compiler_version);
   j["input_hash"] = InputHash(a);
   j["solver"] = a.options.solver;
+  j["run_complete"] = a.complete;
+  if (!a.complete) j["run_cut_by"] = a.cut_by;
   if (a.certified_value) j["certified_value"] = *a.certified_value;
   if (a.certified_value && a.certified_horizon) j["certified_value_horizon"] = *a.certified_horizon;
   if (a.certified_value_bounds)

@@ -64,7 +64,8 @@ std::string Array(const Context& c, const std::string& type, const std::string& 
                      body.empty() ? "    0" : body);
 }
 
-std::string Header(const Context& c, const std::optional<double>& value) {
+std::string Header(const Context& c, const Artifact& a) {
+  const std::optional<double>& value = a.certified_value;
   const auto& t = c.tables;
   std::string s;
   std::string_view name = c.m.name;  // never a path: its last component only
@@ -75,6 +76,9 @@ std::string Header(const Context& c, const std::optional<double>& value) {
   s += fmt::format("//   compiler:        ipomdpc {} (table ABI {})\n", c.o.compiler_version, kAbi);
   s += fmt::format("//   input hash:      {} (SHA-256 of the canonical model and options)\n", c.hash);
   s += fmt::format("//   solver:          {}\n", c.o.solver);
+  s += fmt::format("//   run:             {}\n",
+                   a.complete ? "complete (the solver ended on its own)"
+                              : "PARTIAL: stopped by " + a.cut_by + " (the best policy found so far)");
   s += fmt::format("//   certified value: {} (exact evaluation of this graph at the start belief)\n",
                    value ? ir::FormatDouble(*value) : std::string("not evaluated"));
   s += fmt::format("//   tables:          successor {} x {} entries of {} bits ({}), {} bytes; action {} entries of {} bits{}, {} bytes\n",
@@ -192,7 +196,7 @@ std::string TableBlock(const Context& c) {
   return s;
 }
 
-std::string Constants(const Context& c, const std::optional<double>& value) {
+std::string Constants(const Context& c, const std::optional<double>& value, bool complete) {
   const auto& t = c.tables;
   std::string s;
   std::string u32 = c.cpp ? "std::uint32_t" : "uint32_t";
@@ -201,6 +205,7 @@ std::string Constants(const Context& c, const std::optional<double>& value) {
     s += fmt::format("inline constexpr const char kCompilerVersion[] = \"{}\";\n", c.o.compiler_version);
     s += fmt::format("inline constexpr const char kModelHash[] = \"{}\";  // SHA-256 of the canonical model and options\n", c.hash);
     s += fmt::format("inline constexpr const char kSolver[] = \"{}\";\n", c.o.solver);
+    s += fmt::format("inline constexpr bool kRunComplete = {};  // false: the run was cut short\n", complete);
     if (value) s += fmt::format("inline constexpr double kCertifiedValue = {};  // exact value of this graph at b0\n", ir::FormatDouble(*value));
     s += fmt::format("inline constexpr {} kNumNodes = {};\n", u32, c.g.num_nodes());
     s += fmt::format("inline constexpr {} kNumActions = {};\n", u32, c.m.num_actions());
@@ -213,6 +218,7 @@ std::string Constants(const Context& c, const std::optional<double>& value) {
     s += fmt::format("#define {}_COMPILER_VERSION \"{}\"\n", P, c.o.compiler_version);
     s += fmt::format("#define {}_MODEL_HASH \"{}\" /* SHA-256 of the canonical model and options */\n", P, c.hash);
     s += fmt::format("#define {}_SOLVER \"{}\"\n", P, c.o.solver);
+    s += fmt::format("#define {}_RUN_COMPLETE {} /* 0: the run was cut short */\n", P, complete ? 1 : 0);
     if (value) s += fmt::format("#define {}_CERTIFIED_VALUE {} /* exact value of this graph at b0 */\n", P, ir::FormatDouble(*value));
     s += fmt::format("#define {}_NUM_NODES {}u\n", P, c.g.num_nodes());
     s += fmt::format("#define {}_NUM_ACTIONS {}u\n", P, c.m.num_actions());
@@ -443,7 +449,7 @@ diag::Expected<std::string> Emit(const Artifact& a, bool cpp) {
   c.observation_ids = UniqueIdentifiers(m.observations, "o");
   c.tables = LayOutGraph(g, m.num_actions(), a.options.layout);
 
-  std::string s = Header(c, a.certified_value);
+  std::string s = Header(c, a);
   std::string guard = IncludeGuard(c.ns, cpp ? "HPP" : "H");
   s += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
   if (cpp) {
@@ -454,7 +460,7 @@ diag::Expected<std::string> Emit(const Artifact& a, bool cpp) {
     s += Enum(c, "Action", "", "", c.action_ids, m.actions);
     s += Enum(c, "Observation", "", "", c.observation_ids, m.observations);
     s += ObservationEncoding(c);
-    s += "\n" + Constants(c, a.certified_value);
+    s += "\n" + Constants(c, a.certified_value, a.complete);
     s += TableBlock(c);
     s += SizeAsserts(c);
     s += CppPolicyTraits(c);
@@ -469,7 +475,7 @@ diag::Expected<std::string> Emit(const Artifact& a, bool cpp) {
     s += Enum(c, "", "action_t", "ACTION", c.action_ids, m.actions);
     s += Enum(c, "", "observation_t", "OBSERVATION", c.observation_ids, m.observations);
     s += ObservationEncoding(c);
-    s += "\n" + Constants(c, a.certified_value);
+    s += "\n" + Constants(c, a.certified_value, a.complete);
     s += TableBlock(c);
     s += SizeAsserts(c);
     s += CFunctions(c);

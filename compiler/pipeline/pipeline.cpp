@@ -52,7 +52,20 @@ std::string CanonicalOptions(const Options& o, const std::string& solver) {
     t += fmt::format("belief-scalar={}\n", e.belief_scalar == emit::BeliefScalar::kFloat ? "float" : "fixed");
   t += solve::CanonicalSettings(o.solver);
   if (o.merge_tolerance) t += fmt::format("merge-tolerance={}\n", ir::FormatDouble(*o.merge_tolerance));
+  else if (o.merge_within_gap && solve::FamilyOf(solver) == solve::SolverFamily::kPoint)
+    t += "merge-tolerance=gap\n";  // also for a saved graph of such a solver: it was merged so
   return t;
+}
+
+std::optional<double> MergeToleranceWithinGap(const core::SolveStats& stats, double precision, double discount) {
+  if (!stats.lower || !stats.upper || !(discount < 1)) return std::nullopt;
+  // Merging nodes whose vectors differ by at most V loses at most V gamma / (1 - gamma) at b0
+  // (each step's redirected edge at most V, discounted), so V = gap (1 - gamma) / gamma keeps
+  // the merged graph within the solver's gap of the whole one. A gap of a run cut short can be
+  // large: never beyond the target precision. (V = gap itself lost 0.59 of hallway's 0.85 at
+  // --precision 0.5.)
+  const double gap = std::clamp(*stats.upper - *stats.lower, 0.0, precision);
+  return gap * (1 - discount) / discount;
 }
 
 double PostSolveReserve(double time_limit) {
@@ -69,15 +82,18 @@ double FinishSecondsEstimate(const ir::Model& m, int64_t vectors, bool writes_ve
 
 namespace {
 
-// --safe-action NAME as an action index (0 when not given).
-diag::Expected<int> SafeAction(const ir::Model& m, const std::string& name) {
+}  // namespace
+
+diag::Expected<int> ResolveSafeAction(const ir::Model& m, const std::string& name) {
   if (name.empty()) return 0;
   for (int a = 0; a < m.num_actions(); ++a)
     if (m.actions[static_cast<size_t>(a)] == name) return a;
   std::string hint = diag::DidYouMean(name, m.actions);
-  return diag::Error("--safe-action: model '" + m.name + "' has no action '" + name + "'" +
+  return diag::UsageError("--safe-action: model '" + m.name + "' has no action '" + name + "'" +
                      (hint.empty() ? "" : "; " + hint));
 }
+
+namespace {
 
 // The emit stage in `format` (compile's --format; also kJson for --save-policy).
 diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Options& o, emit::Format format) {
@@ -89,6 +105,12 @@ diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Opti
   a.certified_value = r.certified->certified_value;
   a.certified_horizon = r.certified_horizon;
   a.certified_value_bounds = r.certified->value_bounds;
+  a.complete = r.complete;
+  a.cut_by = r.cut == Cut::kInterrupt ? "an interrupt" : r.cut == Cut::kTimeLimit ? "the time limit" : "";
+  if (o.policy && !o.policy->run_complete && r.complete) {  // this run is complete, the policy's was not
+    a.complete = false;
+    a.cut_by = o.policy->run_cut_by;
+  }
   a.options.name_space = e.name_space;
   a.options.compiler_version = kVersion;
   a.options.solver = r.solver;
@@ -189,10 +211,10 @@ policy::Certified CertifyFileGraph(const ir::Model& m, const policy::PolicyJson&
 diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   Result out;
   out.solver = o.policy                 ? o.policy->solver
-               : o.solver.solver.empty() ? solve::DefaultSolverFor(m)
+               : o.solver.solver.empty() ? solve::DefaultSolverFor(m, o.solver.horizon)
                                          : o.solver.solver;
   if (o.emit) {
-    auto safe = SafeAction(m, o.emit->safe_action);
+    auto safe = ResolveSafeAction(m, o.emit->safe_action);
     if (!safe) return safe.take_error();
     out.safe_action = *safe;
   }
@@ -221,9 +243,12 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
     if (!solved) return solved.take_error();
     out.solved = std::move(*solved);
     const core::SolveStats& st = out.solved.stats;
-    if (o.emit && (st.interrupted || st.timed_out))
-      out.notes += fmt::format("ipomdpc: warning: solver {} stopped early ({}); emitting its best policy so far\n",
-                               out.solver, st.interrupted ? "interrupted" : "time limit");
+    if ((st.interrupted || st.timed_out) && solve::FamilyOf(out.solver) == solve::SolverFamily::kExact)
+      out.notes += fmt::format(
+          "ipomdpc: note: {} stopped after {} epochs with {} vectors (at most {} in an epoch): an exact solver's "
+          "vector set can grow exponentially with the horizon, even on tiny models; the point-based solvers "
+          "(sarsop, hsvi2, perseus, pbvi) bound their work by a gap instead: --solver sarsop\n",
+          out.solver, st.iterations, out.solved.value_function.vectors.size(), st.peak_vectors);
   }
 
   // certify: the policy graph, evaluated over the finite horizon when there is one (needed at
@@ -231,6 +256,10 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   if (!o.policy && !o.emit && out.solved.value_function.vectors.empty() && !out.solved.graph) return out;
   policy::CertifyOptions co;
   co.merge_tolerance = o.merge_tolerance;
+  if (!co.merge_tolerance && o.merge_within_gap && !o.policy &&
+      solve::FamilyOf(out.solver) == solve::SolverFamily::kPoint)
+    co.merge_tolerance = MergeToleranceWithinGap(out.solved.stats, so.point.precision, m.discount);
+  out.merge_tolerance = co.merge_tolerance;
   co.eval.horizon = so.horizon ? so.horizon : m.horizon;
   co.eval.stop = o.budget ? nullptr : &budget;
   co.eval.threads = core::ResolveThreads(so.threads);
@@ -243,8 +272,25 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
     certified = policy::Certify(m, out.solved, co);
   if (!certified) return certified.take_error();
   out.certified_horizon = co.eval.horizon;
+  if (co.merge_tolerance && !o.merge_tolerance) {  // merged within the solver's gap: say so
+    const std::string given = "ipomdpc: note: --merge-tolerance " + ir::FormatDouble(*co.merge_tolerance) + ": ";
+    const size_t at = certified->notes.find(given);
+    if (at != std::string::npos)
+      certified->notes.replace(at, given.size(),
+                               "ipomdpc: note: merged within " + out.solver + "'s gap (tolerance " +
+                                   ir::FormatDouble(*co.merge_tolerance) +
+                                   " = gap (1 - discount) / discount; --merge-tolerance 0 keeps the graph whole): ");
+  }
   out.notes += certified->notes;
   out.certified = std::move(*certified);
+  // Complete: nothing cut the solver or the evaluation short.
+  const core::SolveStats& st = out.solved.stats;
+  const bool cut = st.interrupted || st.timed_out || !out.certified->certified_value ||
+                   core::StopControl::Interrupted();
+  out.cut = !cut ? Cut::kNone
+            : (st.interrupted || core::StopControl::Interrupted()) ? Cut::kInterrupt
+                                                                    : Cut::kTimeLimit;
+  out.complete = out.cut == Cut::kNone;
   if (o.dumps.After(Stage::kPolicy, [&] { return policy::DumpPolicy(m, *out.certified); })) {
     out.ended_after_dump = true;
     return out;

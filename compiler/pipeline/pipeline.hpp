@@ -61,6 +61,12 @@ struct EmitSettings {
 struct Options {
   solve::SolverOptions solver;            ///< solver.solver empty: solve::DefaultSolverFor(model)
   std::optional<double> merge_tolerance;  ///< --merge-tolerance V (policy::CertifyOptions)
+  /// Without merge_tolerance: a point-based solver's graph is merged within its own gap at the
+  /// start belief (MergeToleranceWithinGap: a tolerance whose loss is at most the gap, at most
+  /// its precision). The value lost is computed exactly and
+  /// reported; the input hash gets "merge-tolerance=gap". solve and compile set it unless
+  /// --merge-tolerance is given.
+  bool merge_within_gap = false;
   std::optional<EmitSettings> emit;       ///< unset: the run ends after certify
   /// The caller's time budget for the solve stage (pareto: one per node budget, shared by its
   /// BPI and NLP runs) instead of solver.time_limit; certification then runs to its end, so a
@@ -84,8 +90,18 @@ struct Options {
   Dumps dumps;
 };
 
+/// Why a run is not complete.
+enum class Cut { kNone, kTimeLimit, kInterrupt };
+
 struct Result {
   std::string solver;                          ///< the solver that ran
+  /// The run ended on its own: the solver stopped by its own rule (converged, its horizon, its
+  /// gap) and the graph's value is exact. Otherwise `cut` says what stopped it; the policy is
+  /// still the best certified one found (certified->certified_value, or value_bounds).
+  bool complete = false;
+  Cut cut = Cut::kNone;
+  /// The merge tolerance used (merge_tolerance, or the one within the solver's gap).
+  std::optional<double> merge_tolerance;
   core::SolveResult solved;                    ///< the solve stage's output
   std::optional<policy::Certified> certified;  ///< unset only without emit, for an empty value function
   std::optional<int> certified_horizon;        ///< the horizon certification evaluated over
@@ -102,9 +118,19 @@ struct Result {
 /// solver's, extraction's, the emitter's.
 diag::Expected<Result> Run(const ir::Model& m, const Options& options);
 
+/// --safe-action NAME as an action index (0 when NAME is empty); a usage error naming the
+/// closest action otherwise.
+diag::Expected<int> ResolveSafeAction(const ir::Model& m, const std::string& name);
+
 /// Canonical "key=value" lines of every option that changes the emitted output; hashed into the
 /// header with the model (the input hash). Needs options.emit.
 std::string CanonicalOptions(const Options& options, const std::string& solver);
+
+/// The tolerance of Options::merge_within_gap for a point-based solver's result: its final gap
+/// at the start belief (upper - lower, at most `precision`, its target) times
+/// (1 - discount) / discount, so that the value lost by merging stays within the gap; unset
+/// without both bounds.
+std::optional<double> MergeToleranceWithinGap(const core::SolveStats& stats, double precision, double discount);
 
 /// Seconds of --time-limit kept from the solver for extraction, minimization, exact evaluation
 /// and emission (a tenth, at least 0.3 s or a quarter of a shorter limit, at most 1 s); those

@@ -162,7 +162,7 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   if (missing > 0 && !rep.closed)
     msg += std::to_string(missing) +
            " successor(s) missing for possible observations (sent to the start node); ";
-  if (rep.backup_residual > tol)
+  if (rep.backup_residual > tol && !rep.rooted)
     msg += "not closed: the vectors are not a fixed point of the graph (max backup residual " +
            Fmt(rep.backup_residual) + "); ";
   if (rep.lost_value)
@@ -233,6 +233,7 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   ExtractReport local;
   ExtractReport& rep = report ? *report : local;
   rep = ExtractReport{};
+  rep.rooted = vf.rooted;
   const auto& vs = vf.vectors;
   const int K = static_cast<int>(vs.size());
   const int S = m.num_states(), Z = m.num_observations(), A = m.num_actions();

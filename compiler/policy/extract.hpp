@@ -29,6 +29,9 @@ struct ExtractReport {
   /// beat (a point-based solver's graph is whichever of the two is worth more at b0).
   std::optional<double> belief_graph_value;
   double backup_residual = 0;    ///< max over nodes of |alpha - backup(alpha)| (max norm)
+  /// A point-based solver's vectors (ValueFunction::rooted): never a fixed point of their
+  /// graph, so `message` does not say "not closed" for them (a lost value it still says).
+  bool rooted = false;
   double solver_value = 0;       ///< value function at the start belief
   double certified_value = 0;    ///< exact value of the extracted graph at the start belief
   bool evaluated = false;        ///< certified_value is set (evaluation can fail: discount 1)

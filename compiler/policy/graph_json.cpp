@@ -131,6 +131,10 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
     out.solver = j.value("solver", std::string("json"));
     if (j.contains("certified_value") && j.at("certified_value").is_number())
       out.certified_value = j.at("certified_value").get<double>();
+    if (j.contains("run_complete") && j.at("run_complete").is_boolean()) {
+      out.run_complete = j.at("run_complete").get<bool>();
+      out.run_cut_by = j.value("run_cut_by", std::string("a limit"));
+    }
     if (format == "ipomdpc-policy-graph") {
       out.is_graph = true;
       core::PolicyGraph& g = out.graph;
@@ -163,13 +167,17 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
         }
       }
       if (!all_values) g.values.clear();
-    } else if (format == "ipomdpc-alpha-vectors") {
+    } else if (format == "ipomdpc-alpha-vectors" || format == "ipomdpc-solve") {
+      // ipomdpc-solve (solve -o PREFIX.json): the vectors in the model's sense (costs negated).
+      const double sense = format == "ipomdpc-solve" && j.value("values", std::string("reward")) == "cost" ? -1 : 1;
       out.is_graph = false;
+      if (format == "ipomdpc-solve") out.solver = j.value("solver", std::string("json"));
       for (const auto& v : j.at("vectors")) {
         core::AlphaVector av;
         if (!action_of(v.at("action"), &av.action)) return err("alpha vector with an unknown action");
         if (!vector_of(v.at("values"), &av.values))
           return err("alpha vector size does not match the model's states");
+        av.values *= sense;
         out.vectors.vectors.push_back(std::move(av));
       }
       if (out.vectors.vectors.empty()) return err("no alpha vectors");

@@ -24,6 +24,9 @@
 // Alpha-vector policies use schema "ipomdpc-alpha-vectors", version 1:
 //   {"format": "ipomdpc-alpha-vectors", "version": 1, "model": ..., "model_hash": ...,
 //    "vectors": [{"action": 0, "values": [...]}, ...]}
+// and `ipomdpc solve -o PREFIX` writes PREFIX.json with schema "ipomdpc-solve", version 1: the
+// solver's summary (emit::SolveSummaryJson) and its "vectors" with "values" in the model's sense
+// (costs for "values": "cost"), read as an alpha-vector set.
 
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -55,6 +58,10 @@ struct PolicyJson {
   std::string solver;
   /// A graph JSON's "certified_value", when it records one.
   std::optional<double> certified_value;
+  /// A graph JSON's "run_complete" (true when absent) and "run_cut_by": the run that saved the
+  /// policy was cut short, which the outputs drawn from it record too.
+  bool run_complete = true;
+  std::string run_cut_by;
 };
 
 /// Parses either schema and checks it against `m` (sizes; names and "model_hash" when present).

@@ -90,6 +90,11 @@ struct ControllerOptions {
   std::shared_ptr<const core::PolicyGraph> warm_start;
 };
 
+/// The time budget of `ipomdpc solve` and `compile` without --time-limit (seconds): a first run
+/// always ends (`--time-limit 0`: no limit). A run that reaches it keeps its best certified
+/// policy but is not complete (the driver's exit status 3).
+inline constexpr double kDefaultTimeLimitSeconds = 60;
+
 /// NLP restarts per budget in `ipomdpc pareto`: fewer than the solver's, as it runs one NLP per
 /// budget.
 inline constexpr int kParetoNlpRestarts = 3;

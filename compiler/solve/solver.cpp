@@ -52,10 +52,22 @@ diag::Expected<std::unique_ptr<Solver>> MakeSolver(const SolverOptions& opts) {
                      " (known: " + known + ")");
 }
 
-std::string DefaultSolverFor(const ir::Model& m) {
-  // Exact incremental pruning is practical for tens of states; beyond that, point-based.
-  if (m.num_states() <= 64 && m.num_observations() <= 16) return "incprune";
-  return "sarsop";
+std::string DefaultSolverName() { return "sarsop"; }
+
+std::string DefaultSolverFor(const ir::Model& m, std::optional<int> horizon) {
+  // SARSOP always has a certified policy (its lower bound's graph) and a gap, and bounds its
+  // work by the gap, not by the horizon: it ends on tiny models where the exact solvers' vector
+  // sets explode (a 6-state model: 45,439 vectors at epoch 13). The point-based solvers need a
+  // discount below 1 and solve to convergence; an undiscounted model, or a finite horizon (the
+  // model's or --horizon), gets incremental pruning, which backs up exactly that many steps.
+  if (!(m.discount < 1.0) || horizon || m.horizon) return "incprune";
+  return DefaultSolverName();
+}
+
+SolverFamily FamilyOf(const std::string& solver) {
+  if (solver == "enum" || solver == "witness" || solver == "incprune") return SolverFamily::kExact;
+  if (solver == "pbvi" || solver == "perseus" || solver == "hsvi2" || solver == "sarsop") return SolverFamily::kPoint;
+  return SolverFamily::kController;
 }
 
 }  // namespace ipomdpc::solve

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,7 +47,15 @@ std::vector<std::string> SolverNames();
 /// The solver named in `opts.solver`, or an error naming the known solvers.
 diag::Expected<std::unique_ptr<Solver>> MakeSolver(const SolverOptions& opts);
 
-/// Default solver by model size (exact for small models, point-based for large).
-std::string DefaultSolverFor(const ir::Model& m);
+/// The solver without --solver: sarsop for every discounted model solved to convergence (it
+/// always returns a certified policy within a time budget), incprune for an undiscounted one or
+/// a finite horizon (`horizon`: --horizon; or the model's), which the point solvers ignore.
+std::string DefaultSolverFor(const ir::Model& m, std::optional<int> horizon = std::nullopt);
+/// "sarsop", for --help.
+std::string DefaultSolverName();
+
+/// The family of a registered solver's name.
+enum class SolverFamily { kExact, kPoint, kController };
+SolverFamily FamilyOf(const std::string& solver);
 
 }  // namespace ipomdpc::solve

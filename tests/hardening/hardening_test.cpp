@@ -197,10 +197,10 @@ TEST(ResourceLimits, TimeLimitStopsAHardSolveWithAResult) {
     SCOPED_TRACE(solver);
     fs::remove(dir / "out.json");
     RunResult r = RunIpomdpc(
-        {"solve", HardModelFor(solver), "--solver", solver, "--time-limit", "1", "-o", "out"}, dir, -1, 120,
-        /*deadline=*/1.0);
+        {"solve", HardModelFor(solver), "--solver", solver, "--time-limit", "1", "--write-partial", "-o", "out"}, dir,
+        -1, 120, /*deadline=*/1.0);
     ExpectStopsWithin(r, "solve --solver " + solver + " --time-limit 1");
-    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.code, 3) << r.err;  // cut by the limit: exit 3, the files written as asked
     EXPECT_NE(r.out.find("(time limit)"), std::string::npos) << "the solve must have been cut: " << r.out;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
   }
@@ -212,10 +212,10 @@ TEST(ResourceLimits, TimeLimitStopsAHardSolveWithAResult) {
 TEST(ResourceLimits, TimeLimitStopsALongIpoptIteration) {
   const fs::path dir = TempDir("timelimit_nlp");
   RunResult r = RunIpomdpc({"solve", kBench + "/pomdp/hallway.POMDP", "--solver", "nlp", "--max-nodes", "8",
-                            "--time-limit", "2", "-o", "out"},
+                            "--time-limit", "2", "--write-partial", "-o", "out"},
                            dir, -1, 120, /*deadline=*/2.0);
   ExpectStopsWithin(r, "solve --solver nlp --max-nodes 8 --time-limit 2");
-  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 3) << r.err;
   ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
 }
 
@@ -230,10 +230,10 @@ TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
     SCOPED_TRACE(solver);
     fs::remove(dir / "out.json");
     RunResult r = RunIpomdpc({"solve", kSource + "/models/search_and_safety.ipomdp", "--solver", solver,
-                              "--time-limit", "1", "-o", "out"},
+                              "--time-limit", "1", "--write-partial", "-o", "out"},
                              dir, -1, 120, /*deadline=*/1.0);
     ExpectStopsWithin(r, "solve search_and_safety --solver " + solver + " --time-limit 1");
-    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.code, 3) << r.err;
     const std::string json = ReadAll(dir / "out.json");
     ExpectFiniteValueAtStart(json, r.err);
     EXPECT_NE(json.find("\"timed_out\": true"), std::string::npos) << "the run must say it was cut";
@@ -246,6 +246,9 @@ TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
 // point-based graphs being the large ones (a 3500-unknown evaluation took 3-6 s by LU).
 TEST(ResourceLimits, TimeLimitBoundsTheWholeCompile) {
   const fs::path dir = TempDir("timelimit_compile");
+  const auto out_is_partial = [](const fs::path& f) {
+    return ReadAll(f).find("\"run_complete\": false") != std::string::npos;
+  };
   for (const std::string& solver : kAllSolvers) {
     // 2 s for the point-based solvers, whose graphs are large enough for the evaluation to be cut,
     // 5 s too where the graphs grow with time (SARSOP: 98 nodes x 60 states after 10 s); 1 s for
@@ -256,10 +259,11 @@ TEST(ResourceLimits, TimeLimitBoundsTheWholeCompile) {
       SCOPED_TRACE(solver + " --time-limit " + limit);
       fs::remove(dir / "out.json");
       RunResult r = RunIpomdpc({"compile", HardModelFor(solver), "--solver", solver, "--time-limit", limit,
-                                "--quiet", "--format", "json", "-o", "out.json"},
+                                "--quiet", "--format", "json", "--write-partial", "-o", "out.json"},
                                dir, -1, 120, /*deadline=*/std::stod(limit));
       ExpectStopsWithin(r, "compile --solver " + solver + " --time-limit " + limit);
-      EXPECT_EQ(r.code, 0) << r.err;
+      EXPECT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err;  // 3 when cut (written as asked)
+      EXPECT_EQ(out_is_partial(dir / "out.json"), r.code == 3) << r.err;
       const std::string out = ReadAll(dir / "out.json");
       EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
       ExpectFinite(out, "output");
@@ -285,11 +289,11 @@ TEST(ResourceLimits, TimeLimitBoundsAParetoBudget) {
 TEST(ResourceLimits, CtrlCStopsAHardExactSolveWithAResult) {
   const fs::path dir = TempDir("sigint");
   RunResult r = RunIpomdpc({"compile", kBench + "/pomdp/hallway.POMDP", "--solver", "incprune", "--quiet",
-                            "--format", "json", "-o", "out.json"},
+                            "--format", "json", "--write-partial", "-o", "out.json"},
                            dir, /*sigint_after=*/1.5);
   ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
   ExpectStopsWithin(r, "compile --solver incprune, SIGINT");
-  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 130) << r.err;
   const std::string out = ReadAll(dir / "out.json");
   EXPECT_NE(out.find("\"format\": \"ipomdpc-policy-graph\""), std::string::npos) << r.err;
   ExpectFinite(out, "output after SIGINT");
@@ -311,12 +315,12 @@ TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
                         Case{{"--solver", "nlp", "--max-nodes", "8", "--time-limit", "2"}, 1.3}}) {
     SCOPED_TRACE(c.extra[1]);
     fs::remove(dir / "out.json");
-    std::vector<std::string> args = {"solve", hallway, "-o", "out"};
+    std::vector<std::string> args = {"solve", hallway, "--write-partial", "-o", "out"};
     args.insert(args.end(), c.extra.begin(), c.extra.end());
     RunResult r = RunIpomdpc(args, dir, c.sigint_after);
     ASSERT_GE(r.sigint_at, 0) << "finished before the SIGINT: " << r.err;
     ExpectStopsWithin(r, "solve --solver " + c.extra[1] + ", SIGINT");
-    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.code, 130) << r.err;
     EXPECT_NE(r.out.find("(interrupted)"), std::string::npos) << r.out;
     ExpectFiniteValueAtStart(ReadAll(dir / "out.json"), r.err);
   }
@@ -423,7 +427,7 @@ TEST(Degenerate, EachSolvesOrFailsClearlyNeverNaN) {
   for (const auto& model : models) {
     std::vector<std::vector<std::string>> runs = {{"--horizon", "10"}};
     if (model.filename() != "discount-one.POMDP")
-      runs.push_back({"--solver", "perseus", "--time-limit", "3"});
+      runs.push_back({"--solver", "perseus", "--time-limit", "3", "--write-partial"});
     for (auto args : runs) {
       SCOPED_TRACE(model.filename().string() + " " + args[1]);
       for (const std::string format : {"json", "cpp"}) {
@@ -434,7 +438,7 @@ TEST(Degenerate, EachSolvesOrFailsClearlyNeverNaN) {
         RunResult r = RunIpomdpc(cmd, dir);
         ASSERT_GE(r.code, 0) << "killed by signal " << -r.code << "\n" << r.err;
         ExpectFinite(r.err, "stderr");
-        if (r.code == 0) {
+        if (r.code == 0 || r.code == 3) {  // 3: cut by the limit, written as asked
           ExpectFinite(ReadAll(dir / "out"), "output");
         } else {
           EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;

@@ -44,12 +44,13 @@ double Seconds(const std::chrono::steady_clock::time_point& t0) {
 TEST(SavedPolicy, CompilesToTheSameHeaderWithoutSolvingAndEveryFormatDrawsThatGraph) {
   const fs::path d = TempDir("saved");
   const std::string model = kPomdp + "hallway.POMDP";
-  const std::string opts = " --solver sarsop --time-limit 2 -q";
+  // Cut by the limit: exit 3, the header written as asked and marked partial, as again.hpp is.
+  const std::string opts = " --solver sarsop --time-limit 2 -q --write-partial";
   auto t0 = std::chrono::steady_clock::now();
   CliRun first = Ipomdpc("compile " + model + opts + " -o " + (d / "first.hpp").string() + " --save-policy " +
                          (d / "graph.json").string());
   const double solve_seconds = Seconds(t0);
-  ASSERT_EQ(first.code, 0) << first.err;
+  ASSERT_EQ(first.code, 3) << first.err;
   t0 = std::chrono::steady_clock::now();
   // --progress: the solver, were it called, would say so on stderr ("sarsop: ... lower ...").
   CliRun again = Ipomdpc("compile " + model + opts + " --progress --policy " + (d / "graph.json").string() + " -o " +

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      70cbbe68e2a6e8dd028a4a23e9009cc47504a6d9a060026484558fce4c796e82 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 1.2603436231162608 (exact evaluation of this graph at the start belief)
 //   tables:          successor 3 x 2 entries of 8 bits (aligned), 6 bytes; action 3 entries of 8 bits, 3 bytes
 //   information bound of the successor table: 1.50 bytes
@@ -27,6 +28,7 @@ typedef enum {
 #define MODEL1D_COMPILER_VERSION "0.1.0"
 #define MODEL1D_MODEL_HASH "70cbbe68e2a6e8dd028a4a23e9009cc47504a6d9a060026484558fce4c796e82" /* SHA-256 of the canonical model and options */
 #define MODEL1D_SOLVER "incprune"
+#define MODEL1D_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define MODEL1D_CERTIFIED_VALUE 1.2603436231162608 /* exact value of this graph at b0 */
 #define MODEL1D_NUM_NODES 3u
 #define MODEL1D_NUM_ACTIONS 2u

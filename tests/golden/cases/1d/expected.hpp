@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      64770d6c0670e520ed70cb68f091d7d0386e0576a030bb820b5f95ff4469bb8a (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 1.2603436231162608 (exact evaluation of this graph at the start belief)
 //   tables:          successor 3 x 2 entries of 8 bits (aligned), 6 bytes; action 3 entries of 8 bits, 3 bytes
 //   information bound of the successor table: 1.50 bytes
@@ -29,6 +30,7 @@ enum class Observation : std::uint8_t {
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "64770d6c0670e520ed70cb68f091d7d0386e0576a030bb820b5f95ff4469bb8a";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 1.2603436231162608;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 3;
 inline constexpr std::uint32_t kNumActions = 2;

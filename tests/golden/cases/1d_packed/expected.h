@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      69c0eeaa0e7eabb764e0a6a32f0fd2a3af1383cefe6ef85a68facfc92806f66d (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 1.2603436231162608 (exact evaluation of this graph at the start belief)
 //   tables:          successor 3 x 2 entries of 2 bits (packed), 5 bytes; action 3 entries of 1 bits (packed), 4 bytes
 //   information bound of the successor table: 1.50 bytes
@@ -27,6 +28,7 @@ typedef enum {
 #define ONE_D_PACKED_COMPILER_VERSION "0.1.0"
 #define ONE_D_PACKED_MODEL_HASH "69c0eeaa0e7eabb764e0a6a32f0fd2a3af1383cefe6ef85a68facfc92806f66d" /* SHA-256 of the canonical model and options */
 #define ONE_D_PACKED_SOLVER "incprune"
+#define ONE_D_PACKED_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define ONE_D_PACKED_CERTIFIED_VALUE 1.2603436231162608 /* exact value of this graph at b0 */
 #define ONE_D_PACKED_NUM_NODES 3u
 #define ONE_D_PACKED_NUM_ACTIONS 2u

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      4b0e1af45a010e38bb2199eee8e6a200554d40ac0049288025571b077fa75685 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 1.2603436231162608 (exact evaluation of this graph at the start belief)
 //   tables:          successor 3 x 2 entries of 2 bits (packed), 5 bytes; action 3 entries of 1 bits (packed), 4 bytes
 //   information bound of the successor table: 1.50 bytes
@@ -29,6 +30,7 @@ enum class Observation : std::uint8_t {
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "4b0e1af45a010e38bb2199eee8e6a200554d40ac0049288025571b077fa75685";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 1.2603436231162608;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 3;
 inline constexpr std::uint32_t kNumActions = 2;

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      e7c25ef09d36075e9d3f7b1bf62427a5446cea1c563b6fc04868d49083cfc42b (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 3.486206824667834 (exact evaluation of this graph at the start belief)
 //   tables:          successor 6 x 7 entries of 3 bits (packed rows), 21 bytes; action 6 entries of 2 bits (packed), 5 bytes
 //   information bound of the successor table: 15.75 bytes
@@ -34,6 +35,7 @@ typedef enum {
 #define CHEESE_95_COMPILER_VERSION "0.1.0"
 #define CHEESE_95_MODEL_HASH "e7c25ef09d36075e9d3f7b1bf62427a5446cea1c563b6fc04868d49083cfc42b" /* SHA-256 of the canonical model and options */
 #define CHEESE_95_SOLVER "incprune"
+#define CHEESE_95_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define CHEESE_95_CERTIFIED_VALUE 3.486206824667834 /* exact value of this graph at b0 */
 #define CHEESE_95_NUM_NODES 6u
 #define CHEESE_95_NUM_ACTIONS 4u

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      f0a2df7649b6ce13da060d1a79742ad99549617fd4578c062afdcced3d5b6b95 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 3.486206824667834 (exact evaluation of this graph at the start belief)
 //   tables:          successor 6 x 7 entries of 3 bits (packed rows), 21 bytes; action 6 entries of 2 bits (packed), 5 bytes
 //   information bound of the successor table: 15.75 bytes
@@ -36,6 +37,7 @@ enum class Observation : std::uint8_t {
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "f0a2df7649b6ce13da060d1a79742ad99549617fd4578c062afdcced3d5b6b95";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 3.486206824667834;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 6;
 inline constexpr std::uint32_t kNumActions = 4;

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      c0ec307459bf8d09c6fa31c236851acf767eda4e33f79fe624b7d249984d33d3 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 2.7142813003574475 (exact evaluation of this graph at the start belief)
 //   tables:          successor 5 x 9 entries of 3 bits (packed rows), 23 bytes; action 5 entries of 8 bits, 5 bytes
 //   information bound of the successor table: 16.88 bytes
@@ -35,6 +36,7 @@ typedef enum {
 #define MINI_HALL2_COMPILER_VERSION "0.1.0"
 #define MINI_HALL2_MODEL_HASH "c0ec307459bf8d09c6fa31c236851acf767eda4e33f79fe624b7d249984d33d3" /* SHA-256 of the canonical model and options */
 #define MINI_HALL2_SOLVER "incprune"
+#define MINI_HALL2_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define MINI_HALL2_CERTIFIED_VALUE 2.7142813003574475 /* exact value of this graph at b0 */
 #define MINI_HALL2_NUM_NODES 5u
 #define MINI_HALL2_NUM_ACTIONS 3u

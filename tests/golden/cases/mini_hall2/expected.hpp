@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      61711b586c59f26a405dbd1dcfa547f14b97124ef8900bc84f91dd504a40471c (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 2.7142813003574475 (exact evaluation of this graph at the start belief)
 //   tables:          successor 5 x 9 entries of 3 bits (packed rows), 23 bytes; action 5 entries of 8 bits, 5 bytes
 //   information bound of the successor table: 16.88 bytes
@@ -37,6 +38,7 @@ enum class Observation : std::uint8_t {
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "61711b586c59f26a405dbd1dcfa547f14b97124ef8900bc84f91dd504a40471c";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 2.7142813003574475;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 5;
 inline constexpr std::uint32_t kNumActions = 3;

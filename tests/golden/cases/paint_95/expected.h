@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      b9ebfa7aa27a5d3cf605874cb9f0749c6c0d5b568651f1c63dcd80e72a5554b8 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 3.2935970848516334 (exact evaluation of this graph at the start belief)
 //   tables:          successor 4 x 2 entries of 8 bits (aligned), 8 bytes; action 4 entries of 8 bits, 4 bytes
 //   information bound of the successor table: 2.00 bytes
@@ -29,6 +30,7 @@ typedef enum {
 #define PAINT_95_COMPILER_VERSION "0.1.0"
 #define PAINT_95_MODEL_HASH "b9ebfa7aa27a5d3cf605874cb9f0749c6c0d5b568651f1c63dcd80e72a5554b8" /* SHA-256 of the canonical model and options */
 #define PAINT_95_SOLVER "incprune"
+#define PAINT_95_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define PAINT_95_CERTIFIED_VALUE 3.2935970848516334 /* exact value of this graph at b0 */
 #define PAINT_95_NUM_NODES 4u
 #define PAINT_95_NUM_ACTIONS 4u

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      8108740d084d47f23a7898328eaa43b876960b2386fd1a5fc46a3248d7a2ff04 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 3.2935970848516334 (exact evaluation of this graph at the start belief)
 //   tables:          successor 4 x 2 entries of 8 bits (aligned), 8 bytes; action 4 entries of 8 bits, 4 bytes
 //   information bound of the successor table: 2.00 bytes
@@ -31,6 +32,7 @@ enum class Observation : std::uint8_t {
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "8108740d084d47f23a7898328eaa43b876960b2386fd1a5fc46a3248d7a2ff04";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 3.2935970848516334;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 4;
 inline constexpr std::uint32_t kNumActions = 4;

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      ae23b0cff4c0c4f72c7c3947bb02c70b09e2cf92fa46ab38266ec46f5ca548c6 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 7.201039921204698 (exact evaluation of this graph at the start belief)
 //   tables:          successor 5 x 6 entries of 3 bits (packed rows), 18 bytes; action 5 entries of 8 bits, 5 bytes
 //   information bound of the successor table: 11.25 bytes
@@ -32,6 +33,7 @@ typedef enum {
 #define PARR95_95_COMPILER_VERSION "0.1.0"
 #define PARR95_95_MODEL_HASH "ae23b0cff4c0c4f72c7c3947bb02c70b09e2cf92fa46ab38266ec46f5ca548c6" /* SHA-256 of the canonical model and options */
 #define PARR95_95_SOLVER "incprune"
+#define PARR95_95_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define PARR95_95_CERTIFIED_VALUE 7.201039921204698 /* exact value of this graph at b0 */
 #define PARR95_95_NUM_NODES 5u
 #define PARR95_95_NUM_ACTIONS 3u

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      3840959080031a5f8342a43ccf228d2f26b6c34fd0f942baafd8468636417171 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 7.201039921204698 (exact evaluation of this graph at the start belief)
 //   tables:          successor 5 x 6 entries of 3 bits (packed rows), 18 bytes; action 5 entries of 8 bits, 5 bytes
 //   information bound of the successor table: 11.25 bytes
@@ -34,6 +35,7 @@ enum class Observation : std::uint8_t {
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "3840959080031a5f8342a43ccf228d2f26b6c34fd0f942baafd8468636417171";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 7.201039921204698;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 5;
 inline constexpr std::uint32_t kNumActions = 3;

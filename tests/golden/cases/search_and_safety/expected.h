@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      5a96a18e53b849ae677822e9dba4e130dd342763abb48c7a6e848e52c022e554 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 0 (exact evaluation of this graph at the start belief)
 //   tables:          successor 1 x 1920 entries of 1 bits (packed rows), 243 bytes; action 1 entries of 8 bits, 1 bytes
 //   information bound of the successor table: 0.00 bytes
@@ -1989,6 +1990,7 @@ static inline uint32_t search_and_safety_encode_observation(search_and_safety_hu
 #define SEARCH_AND_SAFETY_COMPILER_VERSION "0.1.0"
 #define SEARCH_AND_SAFETY_MODEL_HASH "5a96a18e53b849ae677822e9dba4e130dd342763abb48c7a6e848e52c022e554" /* SHA-256 of the canonical model and options */
 #define SEARCH_AND_SAFETY_SOLVER "incprune"
+#define SEARCH_AND_SAFETY_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define SEARCH_AND_SAFETY_CERTIFIED_VALUE 0 /* exact value of this graph at b0 */
 #define SEARCH_AND_SAFETY_NUM_NODES 1u
 #define SEARCH_AND_SAFETY_NUM_ACTIONS 3u

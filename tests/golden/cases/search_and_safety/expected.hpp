@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      f51904f578fc64561135f75bf74b0ba2825f4651b8ba47c395cf2ceeff3be2bd (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 0 (exact evaluation of this graph at the start belief)
 //   tables:          successor 1 x 1920 entries of 1 bits (packed rows), 243 bytes; action 1 entries of 8 bits, 1 bytes
 //   information bound of the successor table: 0.00 bytes
@@ -1994,6 +1995,7 @@ static_assert(static_cast<std::uint32_t>(encode_observation(observation_factors:
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "f51904f578fc64561135f75bf74b0ba2825f4651b8ba47c395cf2ceeff3be2bd";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 0;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 1;
 inline constexpr std::uint32_t kNumActions = 3;

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      6ac3391d26f82d1c4165e29aae0f635f56cd4fded3b9ce3227ee1dba07b90cc7 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 19.37136837489095 (exact evaluation of this graph at the start belief)
 //   tables:          successor 5 x 2 entries of 8 bits (aligned), 10 bytes; action 5 entries of 8 bits, 5 bytes
 //   information bound of the successor table: 3.75 bytes
@@ -28,6 +29,7 @@ typedef enum {
 #define TIGER_95_COMPILER_VERSION "0.1.0"
 #define TIGER_95_MODEL_HASH "6ac3391d26f82d1c4165e29aae0f635f56cd4fded3b9ce3227ee1dba07b90cc7" /* SHA-256 of the canonical model and options */
 #define TIGER_95_SOLVER "incprune"
+#define TIGER_95_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define TIGER_95_CERTIFIED_VALUE 19.37136837489095 /* exact value of this graph at b0 */
 #define TIGER_95_NUM_NODES 5u
 #define TIGER_95_NUM_ACTIONS 3u

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      8d8740619e6960dd10f8e5abd579f460fb4fc1c9d6dcb89942aac593a45e866a (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 19.37136837489095 (exact evaluation of this graph at the start belief)
 //   tables:          successor 5 x 2 entries of 8 bits (aligned), 10 bytes; action 5 entries of 8 bits, 5 bytes
 //   information bound of the successor table: 3.75 bytes
@@ -30,6 +31,7 @@ enum class Observation : std::uint8_t {
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "8d8740619e6960dd10f8e5abd579f460fb4fc1c9d6dcb89942aac593a45e866a";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 19.37136837489095;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 5;
 inline constexpr std::uint32_t kNumActions = 3;

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      f9a448da7920c0ca2bc3270a1d99241ff8e140277ce25654a71dc244298e69ce (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 37.381095787141476 (exact evaluation of this graph at the start belief)
 //   tables:          successor 2 x 40 entries of 1 bits (packed rows), 13 bytes; action 2 entries of 8 bits, 2 bytes
 //   information bound of the successor table: 10.00 bytes
@@ -91,6 +92,7 @@ static inline uint32_t victim_search_encode_observation(victim_search_human_t f0
 #define VICTIM_SEARCH_COMPILER_VERSION "0.1.0"
 #define VICTIM_SEARCH_MODEL_HASH "f9a448da7920c0ca2bc3270a1d99241ff8e140277ce25654a71dc244298e69ce" /* SHA-256 of the canonical model and options */
 #define VICTIM_SEARCH_SOLVER "incprune"
+#define VICTIM_SEARCH_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define VICTIM_SEARCH_CERTIFIED_VALUE 37.381095787141476 /* exact value of this graph at b0 */
 #define VICTIM_SEARCH_NUM_NODES 2u
 #define VICTIM_SEARCH_NUM_ACTIONS 2u

@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      edc7fdf15e785a0924e0c11c703c7b61946f4291bdc6be07b58b625203d87a70 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 37.381095787141476 (exact evaluation of this graph at the start belief)
 //   tables:          successor 2 x 40 entries of 1 bits (packed rows), 13 bytes; action 2 entries of 8 bits, 2 bytes
 //   information bound of the successor table: 10.00 bytes
@@ -97,6 +98,7 @@ static_assert(static_cast<std::uint32_t>(encode_observation(observation_factors:
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "edc7fdf15e785a0924e0c11c703c7b61946f4291bdc6be07b58b625203d87a70";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "incprune";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 37.381095787141476;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 2;
 inline constexpr std::uint32_t kNumActions = 2;

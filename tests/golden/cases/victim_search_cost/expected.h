@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      1a154e6517f1298742177fc94a93da2381bf1b71a5713faef1f95344ce3b7b65 (SHA-256 of the canonical model and options)
 //   solver:          incprune
+//   run:             complete (the solver ended on its own)
 //   certified value: 36.535204937457294 (exact evaluation of this graph at the start belief)
 //   tables:          successor 2 x 40 entries of 1 bits (packed rows), 13 bytes; action 2 entries of 8 bits, 2 bytes
 //   information bound of the successor table: 10.00 bytes
@@ -91,6 +92,7 @@ static inline uint32_t victim_search_cost_encode_observation(victim_search_cost_
 #define VICTIM_SEARCH_COST_COMPILER_VERSION "0.1.0"
 #define VICTIM_SEARCH_COST_MODEL_HASH "1a154e6517f1298742177fc94a93da2381bf1b71a5713faef1f95344ce3b7b65" /* SHA-256 of the canonical model and options */
 #define VICTIM_SEARCH_COST_SOLVER "incprune"
+#define VICTIM_SEARCH_COST_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define VICTIM_SEARCH_COST_CERTIFIED_VALUE 36.535204937457294 /* exact value of this graph at b0 */
 #define VICTIM_SEARCH_COST_NUM_NODES 2u
 #define VICTIM_SEARCH_COST_NUM_ACTIONS 2u
