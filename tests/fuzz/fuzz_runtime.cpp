@@ -4,7 +4,7 @@
 // Checks, at every tick: the packed and the aligned graph tables give the same node and action;
 // node and action are in range; an out-of-range observation keeps the node and returns the safe
 // action; the float and fixed-point belief runtimes keep a finite, non-negative belief that sums
-// to 1 and act by their chosen vector.
+// to 1 and act by their chosen vector (by the safe action after a failed step).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -26,7 +26,10 @@ template <typename P>
 void CheckBelief(const ipomdp::belief_runtime<P>& r, bool fixed) {
   FUZZ_CHECK(static_cast<std::uint32_t>(r.action()) < P::num_actions);
   FUZZ_CHECK(r.vector() < P::num_vectors);
-  FUZZ_CHECK(P::alpha_action[r.vector()] == static_cast<std::uint32_t>(r.action()));
+  // After a failed step the action is the one returned (the safe action, which the next update
+  // assumes), not the vector's.
+  FUZZ_CHECK(r.last_step_ok() ? P::alpha_action[r.vector()] == static_cast<std::uint32_t>(r.action())
+                              : r.action() == P::safe_action);
   double sum = 0;
   for (std::uint32_t s = 0; s < P::num_states; ++s) {
     const double b = fixed ? static_cast<double>(r.belief()[s]) / (1 << P::fraction_bits) : static_cast<double>(r.belief()[s]);

@@ -104,6 +104,8 @@ class belief_runtime {
   /// The current belief, num_states entries.
   const scalar_type* belief() const noexcept { return belief_; }
   /// Index of the alpha vector chosen at the current belief.
+  /// The vector chosen at the last successful step (after a failed one, action() is the returned
+  /// action, not this vector's).
   std::uint32_t vector() const noexcept { return vector_; }
   bool last_step_ok() const noexcept { return ok_; }
 
