@@ -58,7 +58,7 @@ TEST(Cli, BadModelExitsOneWithTheDiagnostic) {
 TEST(Cli, RenormalizeWarnsPerRowWithinItsBound) {
   const auto path = std::filesystem::temp_directory_path() / ("ipomdpc_renorm_" + std::to_string(::getpid()) + ".POMDP");
   std::ofstream(path) << "discount: 0.9\nvalues: reward\nstates: a b\nactions: x\nobservations: o\n"
-                         "T: x identity\nT: x : b 0.005 0.99\nO: x uniform\n";
+                         "T: x identity\nT: x : b 0.005 0.99\nO: x uniform\nR: x : * : * : * 1\n";
   Result r = Ipomdpc("check --renormalize " + path.string());
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.err, path.string() + ":7:1: warning: T: action 'x' from state 'b' sums to 0.995; renormalized "

@@ -515,7 +515,7 @@ class Parser {
       if (t.kind == Tok::kEnd) {
         // pomdp-solve crashes on such a file; it is most often one cut short.
         if (last_R_ == kNoOffset)
-          sink_.Report(diag::Warning(Loc(t.offset), "missing-rewards",
+          sink_.Report(diag::Warning(Loc(seen_[PreambleIndex("values")]), "missing-rewards",
                                      "no 'R:' entries: every reward of the model is 0 (was the file cut short "
                                      "before its rewards?)"));
         return;

@@ -264,7 +264,7 @@ TEST(CassandraForms, StartForms) {
   EXPECT_EQ(start("start: 0.2 0.3 0.5")(2), 0.5);
   EXPECT_EQ(start("")(0), 1.0 / 3);
   diag::Sink sink;
-  auto m = ParseText(std::string(kHead) + "start: 2\nT: * identity\nO: * uniform\n", {}, &sink);
+  auto m = ParseText(std::string(kHead) + "start: 2\nT: * identity\nO: * uniform\nR: * : * : * : * 0\n", {}, &sink);
   ASSERT_TRUE(m.ok());
   EXPECT_EQ(m->start(2), 1.0);
   ASSERT_EQ(sink.diagnostics().size(), 1u);
@@ -339,16 +339,16 @@ TEST(CassandraForms, MdpFiles) {
 
 TEST(CassandraForms, ZmdpTerminalLineIsAcceptedWithAWarning) {
   diag::Sink sink;
-  auto m = ParseText(std::string(kHead) + "T: * identity\nO: * uniform\nE: c\n", {}, &sink);
+  auto m = ParseText(std::string(kHead) + "T: * identity\nO: * uniform\nR: * : * : * : * 0\nE: c\n", {}, &sink);
   ASSERT_TRUE(m.ok());
   ASSERT_EQ(sink.diagnostics().size(), 1u);
   EXPECT_EQ(diag::Render(sink.diagnostics()[0]),
-            "m.POMDP:8:1: warning: ignored zmdp's 'E:' line (terminal states): pomdp-solve does not accept it "
+            "m.POMDP:9:1: warning: ignored zmdp's 'E:' line (terminal states): pomdp-solve does not accept it "
             "[-Wzmdp-extension]\nE: c\n^\n");
 }
 
 TEST(CassandraForms, ToleranceAndRenormalize) {
-  const std::string text = std::string(kHead) + "T: * identity\nT: x : a 0.999 0 0\nO: * uniform\n";
+  const std::string text = std::string(kHead) + "T: * identity\nT: x : a 0.999 0 0\nO: * uniform\nR: * : * : * : * 0\n";
   EXPECT_EQ(ErrorOf(text), "m.POMDP:7:1: error: T: action 'x' from state 'a' sums to 0.999\nT: x : a 0.999 0 0\n^\n");
   CassandraOptions loose;
   loose.tolerance = 1e-2;
