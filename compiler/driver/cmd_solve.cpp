@@ -151,7 +151,8 @@ void PrintText(const SolveCommand& c, const ir::Model& m, const pipeline::Result
       std::printf("certified value: in [%s, %s] (evaluation cut by the limit)\n",
                   ir::FormatDouble(std::min(a, b)).c_str(), ir::FormatDouble(std::max(a, b)).c_str());
     }
-    if (cert->value_lost)
+    // The default merge within the gap is said when it merged something; --merge-tolerance always.
+    if (cert->value_lost && (!c.solver.MergeWithinGap() || cert->graph.num_nodes() < cert->minimized_nodes))
       std::printf("merge:           tolerance %s%s, %d -> %d nodes, value lost %s\n",
                   ir::FormatDouble(res.merge_tolerance.value_or(0)).c_str(),
                   c.solver.MergeWithinGap() ? " (within the solver's gap; --merge-tolerance 0 keeps the graph whole)" : "",

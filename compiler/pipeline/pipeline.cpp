@@ -275,7 +275,9 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   if (co.merge_tolerance && !o.merge_tolerance) {  // merged within the solver's gap: say so
     const std::string given = "ipomdpc: note: --merge-tolerance " + ir::FormatDouble(*co.merge_tolerance) + ": ";
     const size_t at = certified->notes.find(given);
-    if (at != std::string::npos)
+    if (at != std::string::npos && certified->graph.num_nodes() == certified->minimized_nodes)
+      certified->notes.erase(at, certified->notes.find('\n', at) + 1 - at);  // nothing merged: nothing to say
+    else if (at != std::string::npos)
       certified->notes.replace(at, given.size(),
                                "ipomdpc: note: merged within " + out.solver + "'s gap (tolerance " +
                                    ir::FormatDouble(*co.merge_tolerance) +

@@ -514,8 +514,9 @@ class Parser {
       const Token& t = tok();
       if (t.kind == Tok::kEnd) {
         // pomdp-solve crashes on such a file; it is most often one cut short.
+        const uint64_t values_line = seen_[PreambleIndex("values")];
         if (last_R_ == kNoOffset)
-          sink_.Report(diag::Warning(Loc(seen_[PreambleIndex("values")]), "missing-rewards",
+          sink_.Report(diag::Warning(Loc(values_line), "missing-rewards",
                                      "no 'R:' entries: every reward of the model is 0 (was the file cut short "
                                      "before its rewards?)"));
         return;
