@@ -1,7 +1,7 @@
 // SARSOP's files and saved policies through the CLI, as a SARSOP user would run them:
 //  - compile --save-policy writes the run's JSON graph; compile --policy of it gives the same
-//    header byte for byte without solving (a 2 s sarsop run against well under a second, and no
-//    solver progress line under --progress), and --format dot/json draw exactly that graph;
+//    header byte for byte without solving (no solver progress line under --progress), and
+//    --format dot/json draw exactly that graph;
 //  - solve -o NAME.policy, then simulate/compile --policy NAME.policy;
 //  - a policy file made for another model is refused (model_hash);
 //  - with SARSOP_POMDPSOL and SARSOP_POMDPEVAL: pomdpsol's .policy of tiger and hallway simulates
@@ -9,7 +9,6 @@
 //    pomdpsol's bounds (skipped without them).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,38 +36,35 @@ fs::path TempDir(const std::string& tag) {
   return d;
 }
 
-double Seconds(const std::chrono::steady_clock::time_point& t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 TEST(SavedPolicy, CompilesToTheSameHeaderWithoutSolvingAndEveryFormatDrawsThatGraph) {
   const fs::path d = TempDir("saved");
   const std::string model = kPomdp + "hallway.POMDP";
-  const std::string opts = " --solver sarsop --time-limit 2 -q";
-  auto t0 = std::chrono::steady_clock::now();
+  // SARSOP to a gap of 0.5 at b0: a deterministic stopping rule, so that the first run's policy
+  // stage (extraction, exact evaluation) always completes and its header is the reference. A
+  // time limit would make it depend on the machine's load: when the limit cuts the first run's
+  // evaluation, the second run, which solves nothing, has the time to finish it (a certified
+  // value where the first header has none). Runs cut by a limit: tests/firstrun.
+  const std::string opts = " --solver sarsop --precision 0.5 -q";
   CliRun first = Ipomdpc("compile " + model + opts + " -o " + (d / "first.hpp").string() + " --save-policy " +
                          (d / "graph.json").string());
-  const double solve_seconds = Seconds(t0);
   ASSERT_EQ(first.code, 0) << first.err;
-  t0 = std::chrono::steady_clock::now();
   // --progress: the solver, were it called, would say so on stderr ("sarsop: ... lower ...").
   CliRun again = Ipomdpc("compile " + model + opts + " --progress --policy " + (d / "graph.json").string() + " -o " +
                          (d / "again.hpp").string());
-  const double policy_seconds = Seconds(t0);
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(Slurp(d / "again.hpp"), Slurp(d / "first.hpp"));
-  // The first run spent its 2 s in the solver; the second solves nothing.
-  EXPECT_LT(policy_seconds, solve_seconds - 1.0) << policy_seconds << " s against " << solve_seconds << " s";
   EXPECT_EQ(again.err.find("sarsop:"), std::string::npos) << again.err;
   CliRun with_progress = Ipomdpc("compile " + model + " --solver sarsop --time-limit 0.5 --progress -o " +
                                  (d / "progress.hpp").string());
   EXPECT_NE(with_progress.err.find("sarsop:"), std::string::npos) << "the check above would see a solver call";
 
   const nlohmann::json saved = nlohmann::json::parse(Slurp(d / "graph.json"));
+  ASSERT_TRUE(saved.contains("nodes"));
   ASSERT_EQ(Ipomdpc("compile " + model + opts + " --policy " + (d / "graph.json").string() + " --format json -o " +
                     (d / "again.json").string()).code, 0);
   EXPECT_EQ(nlohmann::json::parse(Slurp(d / "again.json"))["nodes"], saved["nodes"]);
-  EXPECT_EQ(nlohmann::json::parse(Slurp(d / "again.json"))["certified_value"], saved["certified_value"]);
+  ASSERT_TRUE(saved.contains("certified_value")) << "the first run's graph was not evaluated";
+  EXPECT_EQ(nlohmann::json::parse(Slurp(d / "again.json"))["certified_value"], saved.at("certified_value"));
   // The DOT picture: one box per node, and exactly the graph's edges.
   ASSERT_EQ(Ipomdpc("compile " + model + opts + " --policy " + (d / "graph.json").string() + " --format dot -o " +
                     (d / "graph.dot").string()).code, 0);

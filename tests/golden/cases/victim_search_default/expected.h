@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      09d104f52272cbc699d17c147ce93ed22bcd0e42be00798dc945d9720f7b6ca5 (SHA-256 of the canonical model and options)
 //   solver:          mdp
+//   run:             complete (the solver ended on its own)
 //   certified value: 37.381095787141476 (exact evaluation of this graph at the start belief)
 //   tables:          successor 2 x 40 entries of 1 bits (packed rows), 13 bytes; action 2 entries of 8 bits, 2 bytes
 //   information bound of the successor table: 10.00 bytes
@@ -91,6 +92,7 @@ static inline uint32_t vs_default_encode_observation(vs_default_human_t f0, vs_d
 #define VS_DEFAULT_COMPILER_VERSION "0.1.0"
 #define VS_DEFAULT_MODEL_HASH "09d104f52272cbc699d17c147ce93ed22bcd0e42be00798dc945d9720f7b6ca5" /* SHA-256 of the canonical model and options */
 #define VS_DEFAULT_SOLVER "mdp"
+#define VS_DEFAULT_RUN_COMPLETE 1 /* 0: the run was cut short */
 #define VS_DEFAULT_CERTIFIED_VALUE 37.381095787141476 /* exact value of this graph at b0 */
 #define VS_DEFAULT_NUM_NODES 2u
 #define VS_DEFAULT_NUM_ACTIONS 2u

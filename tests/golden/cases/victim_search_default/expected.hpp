@@ -3,6 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      0d8c80ed52cf14e370e8569655dc0798525e465d3cadaf01f89c75ce1f0023eb (SHA-256 of the canonical model and options)
 //   solver:          mdp
+//   run:             complete (the solver ended on its own)
 //   certified value: 37.381095787141476 (exact evaluation of this graph at the start belief)
 //   tables:          successor 2 x 40 entries of 1 bits (packed rows), 13 bytes; action 2 entries of 8 bits, 2 bytes
 //   information bound of the successor table: 10.00 bytes
@@ -96,6 +97,7 @@ static_assert(static_cast<std::uint32_t>(encode_observation(observation_factors:
 inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "0d8c80ed52cf14e370e8569655dc0798525e465d3cadaf01f89c75ce1f0023eb";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "mdp";
+inline constexpr bool kRunComplete = true;  // false: the run was cut short
 inline constexpr double kCertifiedValue = 37.381095787141476;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 2;
 inline constexpr std::uint32_t kNumActions = 2;
