@@ -275,7 +275,8 @@ class Lowerer {
       if (i < 0 || i >= tc.size())
         Fail(loc, "the value " + Num(v) + " is outside the domain " + std::to_string(tc.lo) + ".." +
                       std::to_string(tc.lo + tc.size() - 1) + " of '" + tc.name + "' " + Describe(w) +
-                      "; write clamp(...) to saturate");
+                      (w.kind == Where::kStart ? std::string()  // a start value is a constant: just a wrong one
+                                               : "; write clamp(...) to saturate"));
       return static_cast<int>(i);
     }
     return static_cast<int>(v);

@@ -340,6 +340,16 @@ TEST(Checks, ValueOutsideDomainNamesRuleAndState) {
       "                       ^\n");
 }
 
+// A start value is a constant, not an outcome to saturate: its error names the domain and does not
+// suggest clamp(...), which would hide the typo.
+TEST(Checks, StartValueOutsideDomainNamesTheDomainOnly) {
+  EXPECT_EQ(ErrorOf(Replace(kBase, "start level = 0", "start level = 7")),
+            "m.ipomdp:15:15: error: the value 7 is outside the domain 0..2 of 'level' in the start distribution "
+            "of 'level'\n"
+            "start level = 7\n"
+            "              ^\n");
+}
+
 TEST(Checks, DistributionMustSumToOne) {
   EXPECT_EQ(ErrorOf(Replace(kBase, "{up: p, down: 1 - p}", "{up: p, down: 0.3}")),
             "m.ipomdp:7:33: error: the probabilities sum to 0.9, not 1, in model 'm' of 'human', case "

@@ -27,78 +27,94 @@ namespace pegtl = tao::pegtl;
 namespace g = ipomdpc::grammar;
 
 // The parse tree makes a node for every rule it tries that may hold a selected rule, about one
-// per input byte, and drops most of them at once (the alternative failed). They come from a free
-// list that lives for one Parse() instead of from the heap: parsing models/tiger.ipomdp made
-// 1,896 of its 3,294 heap allocations for nodes, and allocation was most of the parser's time
-// (more so under AddressSanitizer). A free node is poisoned under AddressSanitizer, so a use
-// after free is still reported.
+// per input byte, and drops most of them at once (the alternative failed). They come from a
+// free list instead of from the heap: parsing models/tiger.ipomdp made 1,896 of its 3,294 heap
+// allocations for nodes, and allocation was most of the parser's time (more so under
+// AddressSanitizer). The free list is the thread's and keeps its blocks from one Parse() to the
+// next (up to kKeptBlocks, about 10 MB), so that parsing many small files, as a fuzzer or a test
+// suite does, does not map fresh pages for every file. A free node is poisoned under
+// AddressSanitizer, so a use after free is still reported.
 class NodePool {
  public:
-  NodePool() : prev_(current_) { current_ = this; }
+  /// Nodes come from the pool while at least one NodePool of this thread is alive.
+  NodePool() { ++arena().users; }
   ~NodePool();
   NodePool(const NodePool&) = delete;
   NodePool& operator=(const NodePool&) = delete;
 
-  /// The pool of the Parse() running on this thread, or null.
-  static NodePool* current() { return current_; }
-  void* Get();
-  void Put(void* p);
+  static bool active() { return arena().users > 0; }
+  static void* Get();
+  static void Put(void* p);
 
  private:
   struct FreeNode {
     FreeNode* next;
   };
-  FreeNode* free_ = nullptr;
-  std::vector<void*> blocks_;
-  NodePool* prev_;
-  static thread_local NodePool* current_;
+  struct Arena {
+    FreeNode* free = nullptr;
+    std::vector<void*> blocks;
+    int users = 0;
+    ~Arena() { Release(); }
+    void Release();
+  };
+  static Arena& arena() {
+    static thread_local Arena a;
+    return a;
+  }
 };
-thread_local NodePool* NodePool::current_ = nullptr;
 
 struct Node : pegtl::parse_tree::basic_node<Node> {
-  // Every node is made and destroyed inside Parse(), while its pool is current.
+  // Every node is made and destroyed inside Parse(), while a pool is alive.
   static void* operator new(size_t size) {
-    NodePool* pool = NodePool::current();
-    return pool && size == sizeof(Node) ? pool->Get() : ::operator new(size);
+    return size == sizeof(Node) && NodePool::active() ? NodePool::Get() : ::operator new(size);
   }
   static void operator delete(void* p, size_t size) noexcept {
-    NodePool* pool = NodePool::current();
-    if (pool && size == sizeof(Node)) pool->Put(p);
+    if (size == sizeof(Node) && NodePool::active()) NodePool::Put(p);
     else ::operator delete(p);
   }
 };
 
 constexpr size_t kNodesPerBlock = 256;
 constexpr size_t kBlockBytes = kNodesPerBlock * sizeof(Node);
+constexpr size_t kKeptBlocks = 256;
 
 NodePool::~NodePool() {
-  current_ = prev_;
-  for (void* b : blocks_) {
+  Arena& a = arena();
+  // Every node is back on the free list once the last parse of this thread ends.
+  if (--a.users == 0 && a.blocks.size() > kKeptBlocks) a.Release();
+}
+
+void NodePool::Arena::Release() {
+  for (void* b : blocks) {
 #ifdef IPOMDPC_ASAN
     ASAN_UNPOISON_MEMORY_REGION(b, kBlockBytes);
 #endif
     ::operator delete(b);
   }
+  blocks.clear();
+  free = nullptr;
 }
 
 void* NodePool::Get() {
-  if (!free_) {
+  Arena& a = arena();
+  if (!a.free) {
     char* block = static_cast<char*>(::operator new(kBlockBytes));
-    blocks_.push_back(block);
+    a.blocks.push_back(block);
     for (size_t i = kNodesPerBlock; i-- > 0;) Put(block + i * sizeof(Node));
   }
-  FreeNode* f = free_;
+  FreeNode* f = a.free;
 #ifdef IPOMDPC_ASAN
   ASAN_UNPOISON_MEMORY_REGION(f, sizeof(Node));
 #endif
-  free_ = f->next;
+  a.free = f->next;
   return f;
 }
 
 void NodePool::Put(void* p) {
+  Arena& a = arena();
   auto* f = static_cast<FreeNode*>(p);
-  f->next = free_;
-  free_ = f;
+  f->next = a.free;
+  a.free = f;
 #ifdef IPOMDPC_ASAN
   ASAN_POISON_MEMORY_REGION(f, sizeof(Node));
 #endif
@@ -360,6 +376,86 @@ class Converter {
   size_t base_;  ///< offset of the parsed text in the file (a UTF-8 byte-order mark is skipped)
 };
 
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+bool IsIdent(char c) { return IsDigit(c) || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
+
+// The '{' left open at `offset` (the innermost), or npos. Comments and strings hold no braces.
+size_t OpenBrace(const std::string& text, size_t offset) {
+  std::vector<size_t> open;
+  for (size_t i = 0; i < offset && i < text.size(); ++i) {
+    char c = text[i];
+    if (c == '#') {
+      while (i < offset && text[i] != '\n') ++i;
+    } else if (c == '"') {
+      for (++i; i < offset && text[i] != '"' && text[i] != '\n';) ++i;
+    } else if (c == '{') {
+      open.push_back(i);
+    } else if (c == '}' && !open.empty()) {
+      open.pop_back();
+    }
+  }
+  return open.empty() ? std::string::npos : open.back();
+}
+
+// What a '{' opens, as written before it on its line (or on the line above when it starts its
+// own): "agent robot", "transition fatigue", "when robot == assist ->".
+std::string BlockName(const std::string& text, size_t brace) {
+  size_t end = brace;
+  while (true) {
+    size_t begin = text.rfind('\n', end == 0 ? 0 : end - 1);
+    begin = begin == std::string::npos || begin >= end ? 0 : begin + 1;
+    std::string line = text.substr(begin, end - begin);
+    size_t hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    size_t a = line.find_first_not_of(" \t\r"), b = line.find_last_not_of(" \t\r");
+    if (a != std::string::npos) {
+      line = line.substr(a, b - a + 1);
+      return line.size() > 48 ? "..." + line.substr(line.size() - 45) : line;
+    }
+    if (begin == 0) return "";
+    end = begin - 1;
+  }
+}
+
+// A syntax error, made specific where the grammar's message alone misleads: a number written
+// without its leading digit (".9"), and a declaration reached while a block is still open
+// (a missing '}' is found only at the next declaration: the message names the open block).
+diag::Diagnostic SyntaxError(const std::shared_ptr<const diag::SourceFile>& source, size_t offset,
+                             std::string message) {
+  const std::string& text = source->text();
+  if (offset + 1 < text.size() && text[offset] == '.' && IsDigit(text[offset + 1]) &&
+      (offset == 0 || !IsIdent(text[offset - 1]))) {
+    size_t end = offset + 1;
+    while (end < text.size() && IsDigit(text[end])) ++end;
+    size_t exp = end + (end < text.size() && (text[end] == 'e' || text[end] == 'E') ? 1 : 0);
+    if (exp > end && exp < text.size() && (text[exp] == '+' || text[exp] == '-')) ++exp;
+    if (exp > end && exp < text.size() && IsDigit(text[exp])) {
+      end = exp;
+      while (end < text.size() && IsDigit(text[end])) ++end;
+    }
+    return diag::Error(diag::Location{source, offset},
+                       "a number needs a digit before its decimal point: write 0" +
+                           text.substr(offset, end - offset));
+  }
+  static const char* const kDeclarationKeywords[] = {"model", "discount", "horizon", "param",
+                                                     "let",   "state",    "agent",   "transition",
+                                                     "observe", "reward", "cost",    "start"};
+  size_t word_end = offset;
+  while (word_end < text.size() && IsIdent(text[word_end])) ++word_end;
+  const std::string word = text.substr(offset, word_end - offset);
+  bool at_declaration = false;
+  for (const char* k : kDeclarationKeywords) at_declaration = at_declaration || word == k;
+  const size_t brace = at_declaration ? OpenBrace(text, offset) : std::string::npos;
+  diag::Diagnostic d = diag::Error(diag::Location{source, offset}, std::move(message));
+  if (brace != std::string::npos) {
+    const std::string name = BlockName(text, brace);
+    d.message += name.empty() ? "; the '{' above is not closed"
+                              : "; the '{' of '" + name + "' is not closed";
+    d.notes.push_back(diag::Note(diag::Location{source, brace}, "the block opened here"));
+  }
+  return d;
+}
+
 }  // namespace
 
 diag::Expected<ast::File> Parse(std::shared_ptr<const diag::SourceFile> source) {
@@ -398,7 +494,7 @@ diag::Expected<ast::File> Parse(std::shared_ptr<const diag::SourceFile> source) 
     root = pegtl::parse_tree::parse<g::file, Node, Selector, pegtl::nothing, g::Control>(in);
   } catch (const pegtl::parse_error& e) {
     size_t offset = base + (e.positions().empty() ? 0 : e.positions().front().byte);
-    return diag::Error(diag::Location{source, offset}, std::string(e.message()));
+    return SyntaxError(source, offset, std::string(e.message()));
   }
   if (!root) return diag::Error(diag::Location{source, 0}, "expected a declaration");
   Converter conv(source, base);

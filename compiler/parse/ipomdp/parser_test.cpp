@@ -87,6 +87,31 @@ TEST(IpomdpParser, ErrorsPointAtTheSpot) {
             "t.ipomdp:2:1: error: this is not a text file (it has a NUL byte)\n?x\n^\n");
 }
 
+// A missing '}' is found only at the next declaration: the error names the block left open (the
+// innermost; braces in comments and strings do not count) and a note points at its '{'.
+TEST(IpomdpParser, UnclosedBlockIsNamed) {
+  EXPECT_EQ(ErrorOf("agent human {\n  actions a, b # {\n  model m\n  {\n    when x -> a\nstart x = a\n"),
+            "t.ipomdp:6:1: error: expected 'when', 'otherwise' or '}'; the '{' of 'model m' is not closed\n"
+            "start x = a\n^\n"
+            "t.ipomdp:4:3: note: the block opened here\n  {\n  ^\n");
+  // A '}' inside a string does not close the block.
+  EXPECT_EQ(ErrorOf("state x : bool label \"}\"\nagent robot {\n  actions go\nreward r { when x -> 1 }\n"),
+            "t.ipomdp:4:1: error: expected 'actions', 'model' or '}'; the '{' of 'agent robot' is not closed\n"
+            "reward r { when x -> 1 }\n^\n"
+            "t.ipomdp:2:13: note: the block opened here\nagent robot {\n            ^\n");
+  // Not at a declaration: the grammar's message alone.
+  EXPECT_EQ(ErrorOf("transition x { when a -> 1 when b 2 }\n").substr(0, 36), "t.ipomdp:1:35: error: expected '->'\n");
+}
+
+TEST(IpomdpParser, NumberWithoutLeadingDigitSaysHowToWriteIt) {
+  EXPECT_EQ(ErrorOf("discount .95\n"),
+            "t.ipomdp:1:10: error: a number needs a digit before its decimal point: write 0.95\n"
+            "discount .95\n         ^\n");
+  EXPECT_EQ(ErrorOf("start x = {a: 0.5, b: .5e-1}\n").substr(0, 91),
+            "t.ipomdp:1:23: error: a number needs a digit before its decimal point: write 0.5e-1\n"
+            "start x");
+}
+
 TEST(IpomdpParser, DeepNestingIsAnErrorNotACrash) {
   std::string deep = "discount " + std::string(100000, '(') + "1" + std::string(100000, ')') + "\n";
   EXPECT_EQ(ErrorOf(deep).substr(0, 55), "t.ipomdp:1:210: error: nesting deeper than 200 levels\n.");
