@@ -96,6 +96,15 @@ TEST(ExactSolvers, SameValueFunctionFromEveryAlgorithm) {
   EXPECT_LT(SetDistance(w.value_function, i.value_function), 1e-6);
 }
 
+// The growth note: the sizes of 4x3.95 under incprune (epochs 8-10) are flagged; a large set that
+// holds steady (network.95 peaks near 1,100) and a small one that quadruples are not.
+TEST(ExactSolvers, ExplodingVectorSetsAreToldApartFromLargeSteadyOnes) {
+  EXPECT_TRUE(exact::VectorSetExploding({435, 1400, 4836}));
+  EXPECT_FALSE(exact::VectorSetExploding({435, 4836}));  // two epochs of history needed
+  EXPECT_FALSE(exact::VectorSetExploding({2500, 2600, 2700}));
+  EXPECT_FALSE(exact::VectorSetExploding({100, 250, 1000}));
+}
+
 TEST(ExactSolvers, AutoLpPicksTheDenseBackEndForSmallModels) {
   ir::Model m = support::Tiger95();
   SolveResult r = Solve(m, "incprune");  // default: --lp auto

@@ -71,6 +71,15 @@ ValueFunction ToValueFunction(const VectorSet& v, const VectorSet* prev, bool cl
   return vf;
 }
 
+// A set that has grown 4x in two epochs past a few thousand vectors rarely stops growing, and
+// its epochs get slower faster than it grows (4x3.95 under incprune: 435 vectors at epoch 8,
+// 4,836 at epoch 10, whose epoch takes seconds).
+bool VectorSetExploding(const std::vector<int>& sizes) {
+  constexpr int kMinVectors = 2000;
+  const size_t n = sizes.size();
+  return n >= 3 && sizes[n - 1] >= kMinVectors && sizes[n - 1] >= 4 * sizes[n - 3];
+}
+
 diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOptions& opts,
                                               const StopControl& stop, const BackupFn& backup) {
   std::optional<int> horizon = opts.horizon ? opts.horizon : m.horizon;
@@ -117,6 +126,8 @@ diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOp
   st.peak_vectors = 1;
   st.bellman_residual = std::numeric_limits<double>::infinity();
   int epoch = 0;
+  std::vector<int> sizes;  // the vector set's size after each epoch
+  bool warned_growth = false;
   while (true) {
     if (horizon && epoch >= *horizon) break;
     if (stop.ShouldStop()) break;
@@ -136,6 +147,17 @@ diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOp
     st.peak_vectors = std::max<int64_t>(st.peak_vectors, cur.size());
     progress.Report(fmt::format("{}: epoch {}, {} vectors, residual {:.3e}, {:.2f} s", opts.solver,
                                 epoch, cur.size(), residual, stop.Elapsed()));
+    // Said while it happens, once.
+    sizes.push_back(cur.size());
+    if (!warned_growth && VectorSetExploding(sizes)) {
+      warned_growth = true;
+      progress.Report(fmt::format("{}: note: the vector set grew from {} to {} in two epochs and may keep growing "
+                                  "exponentially; Ctrl-C keeps the last complete epoch, and the point-based "
+                                  "solvers (sarsop, hsvi2, perseus, pbvi) bound their work by a gap instead: "
+                                  "--solver sarsop",
+                                  opts.solver, sizes[sizes.size() - 3], cur.size()),
+                      true);
+    }
     st.converged = weak <= threshold;
     if (!horizon && st.converged) break;
   }

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
@@ -29,6 +30,10 @@ using BackupFn = std::function<bool(const VectorSet& prev, BackupContext& ctx, V
 
 /// max_{x in cur} min_{y in prev} ||x - y||_inf (pomdp-solve's weakBound).
 double WeakBound(const Eigen::MatrixXd& cur, const Eigen::MatrixXd& prev);
+
+/// Whether a vector set whose sizes after each epoch are `sizes` is exploding: past a few
+/// thousand vectors and 4x larger than two epochs before (the loop says so once, while it runs).
+bool VectorSetExploding(const std::vector<int>& sizes);
 
 /// The value-iteration loop shared by the exact solvers.
 diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOptions& opts,
