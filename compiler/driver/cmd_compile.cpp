@@ -35,7 +35,8 @@ struct CompileCommand {
   ModelFlags model;
   SolverFlags solver;
   pipeline::EmitSettings emit;
-  std::string output, check, format = "cpp", runtime = "graph", layout = "auto", scalar = "float";
+  std::string output, check, format = "cpp", runtime = "graph", layout = "auto", scalar = "float",
+              belief_vectors = "graph";
   double check_abs = 1e-9, check_rel = 1e-6;
   std::string trace;
   std::string depfile;
@@ -57,6 +58,7 @@ pipeline::Options OptionsOf(const CompileCommand& c) {
              : c.layout == "rows"   ? emit::Layout::kRows
                                     : emit::Layout::kAuto;
   e.belief_scalar = c.scalar == "fixed" ? emit::BeliefScalar::kFixed : emit::BeliefScalar::kFloat;
+  e.belief_vectors = c.belief_vectors == "solver" ? emit::BeliefVectors::kSolver : emit::BeliefVectors::kGraph;
   o.emit = e;
   o.save_policy = !c.save_policy.empty();
   return o;
@@ -155,6 +157,10 @@ void AddCompileCommand(CLI::App& app) {
       ->capture_default_str()->check(OneOf("runtime", {"graph", "belief"}));
   cmd->add_option("--belief-scalar", c->scalar, "--runtime belief: float or fixed (Q15.16 in int32_t)")
       ->capture_default_str()->check(OneOf("belief scalar", {"float", "fixed"}));
+  cmd->add_option("--belief-vectors", c->belief_vectors,
+                  "--runtime belief: graph (the certified graph's node values, one per node) or solver (the "
+                  "solver's whole vector set: tighter, often thousands of vectors)")
+      ->capture_default_str()->check(OneOf("belief vectors", {"graph", "solver"}));
   cmd->add_option("--safe-action", c->emit.safe_action, "Action returned for an out-of-range observation (default: the first)");
   cmd->add_option("--layout", c->layout,
                   "Tables: auto (fastest within 1.2 x the information bound + 16 bytes), aligned, packed, "

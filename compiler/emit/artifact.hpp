@@ -20,6 +20,11 @@ enum class RuntimeKind { kGraph, kBelief };
 /// table is within 1.2 x the information bound + kFixedHeaderBytes (emit/table_layout.hpp).
 enum class Layout { kAuto, kAligned, kPacked, kRows };
 enum class BeliefScalar { kFloat, kFixed };
+/// Which alpha vectors --runtime belief carries: the policy graph's node values (one per node of
+/// the certified, merged graph: its value at every belief is a lower bound on the belief
+/// runtime's, which re-chooses the best vector each tick) or the solver's whole vector set
+/// (tighter, and often thousands of vectors for a point-based solver).
+enum class BeliefVectors { kGraph, kSolver };
 
 struct EmitOptions {
   std::string name_space;        ///< C++ namespace (may contain ::); empty = from the model name
@@ -32,6 +37,7 @@ struct EmitOptions {
   RuntimeKind runtime = RuntimeKind::kGraph;
   Layout layout = Layout::kAuto;
   BeliefScalar belief_scalar = BeliefScalar::kFloat;
+  BeliefVectors belief_vectors = BeliefVectors::kGraph;
 };
 
 struct Artifact {

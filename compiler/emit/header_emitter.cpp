@@ -318,13 +318,20 @@ std::string CFunctions(const Context& c) {
 }
 
 // --runtime belief: alpha vectors, start belief and sparse T/O for ipomdp::belief_runtime.
-diag::Expected<std::string> BeliefBlock(const Context& c, const core::ValueFunction* vf) {
+diag::Expected<std::string> BeliefBlock(const Context& c, const core::ValueFunction* vf,
+                                         const std::optional<int>& certified_horizon) {
   const ir::Model& m = c.m;
   std::vector<std::pair<int, const Eigen::VectorXd*>> vectors;
-  if (vf && !vf->vectors.empty()) {
-    for (const auto& a : vf->vectors) vectors.emplace_back(a.action, &a.values);
-  } else if (static_cast<int>(c.g.values.size()) == c.g.num_nodes()) {
+  // The graph's node values are discounted values only for an infinite-horizon graph.
+  const bool graph_has_values = static_cast<int>(c.g.values.size()) == c.g.num_nodes() && c.g.num_nodes() > 0 &&
+                                !certified_horizon;
+  const bool solver_has_values = vf && !vf->vectors.empty();
+  const bool from_graph =
+      graph_has_values && (c.o.belief_vectors == BeliefVectors::kGraph || !solver_has_values);
+  if (from_graph) {
     for (int n = 0; n < c.g.num_nodes(); ++n) vectors.emplace_back(c.g.action[static_cast<size_t>(n)], &c.g.values[static_cast<size_t>(n)]);
+  } else if (solver_has_values) {
+    for (const auto& a : vf->vectors) vectors.emplace_back(a.action, &a.values);
   } else {
     return diag::Error("--runtime belief needs alpha vectors, and neither the solver nor the policy graph provided them");
   }
@@ -385,8 +392,9 @@ diag::Expected<std::string> BeliefBlock(const Context& c, const core::ValueFunct
   if (range_error) return *range_error;
   auto utype = [](uint64_t max) { return max < 256 ? "std::uint8_t" : max < 65536 ? "std::uint16_t" : "std::uint32_t"; };
   std::string s;
-  s += fmt::format("\n// Belief runtime (--runtime belief): {} alpha vectors over {} states, scalar {}.\n",
-                   vectors.size(), S, fixed ? fmt::format("Q15.{} fixed point in std::int32_t", kFixedFractionBits) : "float");
+  s += fmt::format("\n// Belief runtime (--runtime belief): {} alpha vectors ({}) over {} states, scalar {}.\n",
+                   vectors.size(), from_graph ? "the policy graph's node values" : "the solver's vector set", S,
+                   fixed ? fmt::format("Q15.{} fixed point in std::int32_t", kFixedFractionBits) : "float");
   s += fmt::format("inline constexpr std::uint32_t kNumStates = {};\ninline constexpr std::uint32_t kNumVectors = {};\n", S, vectors.size());
   s += fmt::format("inline constexpr {} kAlpha[{}] = {{\n{}\n}};\n", st, alpha.size(), join(alpha, static_cast<size_t>(std::max(S, 1))));
   s += fmt::format("inline constexpr std::uint8_t kAlphaAction[{}] = {{\n{}\n}};\n", alpha_action.size(), Elements(alpha_action, 20, false));
@@ -465,7 +473,7 @@ diag::Expected<std::string> Emit(const Artifact& a, bool cpp) {
     s += SizeAsserts(c);
     s += CppPolicyTraits(c);
     if (a.options.runtime == RuntimeKind::kBelief) {
-      auto belief = BeliefBlock(c, a.value_function);
+      auto belief = BeliefBlock(c, a.value_function, a.certified_horizon);
       if (!belief) return belief.take_error();
       s += *belief;
     }

@@ -48,8 +48,10 @@ std::string CanonicalOptions(const Options& o, const std::string& solver) {
   t += fmt::format("safe-action={}\n", e.safe_action);
   t += fmt::format("runtime={}\n", e.runtime == emit::RuntimeKind::kGraph ? "graph" : "belief");
   t += fmt::format("layout={}\n", kLayouts[static_cast<int>(e.layout)]);
-  if (e.runtime == emit::RuntimeKind::kBelief)
+  if (e.runtime == emit::RuntimeKind::kBelief) {
     t += fmt::format("belief-scalar={}\n", e.belief_scalar == emit::BeliefScalar::kFloat ? "float" : "fixed");
+    t += fmt::format("belief-vectors={}\n", e.belief_vectors == emit::BeliefVectors::kGraph ? "graph" : "solver");
+  }
   t += solve::CanonicalSettings(o.solver);
   if (o.merge_tolerance) t += fmt::format("merge-tolerance={}\n", ir::FormatDouble(*o.merge_tolerance));
   else if (o.merge_within_gap && solve::FamilyOf(solver) == solve::SolverFamily::kPoint)
@@ -119,6 +121,7 @@ diag::Expected<std::string> Emit(const ir::Model& m, const Result& r, const Opti
   a.options.runtime = e.runtime;
   a.options.layout = e.layout;
   a.options.belief_scalar = e.belief_scalar;
+  a.options.belief_vectors = e.belief_vectors;
   return emit::EmitterFor(format).emit(a);
 }
 

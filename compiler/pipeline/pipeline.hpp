@@ -56,6 +56,7 @@ struct EmitSettings {
   emit::RuntimeKind runtime = emit::RuntimeKind::kGraph;
   emit::Layout layout = emit::Layout::kAuto;
   emit::BeliefScalar belief_scalar = emit::BeliefScalar::kFloat;
+  emit::BeliefVectors belief_vectors = emit::BeliefVectors::kGraph;
 };
 
 struct Options {

@@ -9,6 +9,7 @@
 
 #include "pipeline/load.hpp"
 #include "pipeline/pareto.hpp"
+#include "policy/simulate.hpp"
 #include "support/models.hpp"
 
 namespace ipomdpc::pipeline {
@@ -70,6 +71,41 @@ TEST(Run, CertifiesAndEmitsOnce) {
   EXPECT_TRUE(dumped->ended_after_dump);
   EXPECT_TRUE(dumped->text.empty());
   EXPECT_EQ(policy.rfind("ipomdpc-policy 1\nnodes 5 (extracted 5, minimized 5)\nstart 0\n", 0), 0u) << policy;
+}
+
+// compile --runtime belief carries the certified graph's node values by default: a handful of
+// vectors instead of a point-based solver's set. The belief runtime re-chooses the best of them at
+// every tick, so its value is at least the graph's (a re-choice never does worse than following
+// the graph's own successor node). Checked here by simulating exactly that policy
+// (policy::Simulate of the vectors: belief tracking, the best vector's action).
+TEST(Run, GraphVectorsForTheBeliefRuntimeHoldTheCertifiedValue) {
+  for (const char* name : {"4x3.95.POMDP", "cheese.95.POMDP", "tests/firstrun/fatigue.ipomdp"}) {
+    SCOPED_TRACE(name);
+    const std::string path = std::string(name).find('/') != std::string::npos
+                                 ? std::string(IPOMDPC_SOURCE_DIR) + "/" + name
+                                 : std::string(name);
+    const ir::Model m = support::LoadModel(path);
+    Options o;
+    o.solver.solver = "sarsop";
+    o.merge_within_gap = true;
+    auto r = pipeline::Run(m, o);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ASSERT_TRUE(r->certified && r->certified->certified_value);
+    const core::PolicyGraph& g = r->certified->graph;
+    ASSERT_EQ(static_cast<int>(g.values.size()), g.num_nodes());
+    EXPECT_LE(g.num_nodes(), static_cast<int>(r->solved.value_function.vectors.size()));
+    core::ValueFunction nodes;
+    for (int n = 0; n < g.num_nodes(); ++n)
+      nodes.vectors.push_back({g.values[static_cast<size_t>(n)], g.action[static_cast<size_t>(n)], {}, std::nullopt});
+    policy::SimulateOptions so;
+    so.runs = 4000;
+    so.steps = 400;  // 0.95^400 leaves under 1e-8 of any return
+    so.threads = 1;
+    auto sim = policy::Simulate(m, nodes, so);
+    ASSERT_TRUE(sim.ok()) << sim.error().message;
+    EXPECT_GE(sim->ci_high, *r->certified->certified_value)
+        << "simulated " << sim->mean << " [" << sim->ci_low << ", " << sim->ci_high << "]";
+  }
 }
 
 TEST(Run, UnknownSafeActionFailsBeforeSolving) {
