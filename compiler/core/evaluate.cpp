@@ -79,7 +79,7 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
   const StopControl* stop = opts.stop;
   auto stopped = [&](const char* where) {
     return diag::Error(std::string("policy evaluation stopped by ") +
-                       (StopControl::Interrupted() ? "an interrupt" : "the time limit") + " " + where);
+                       StopControl::CauseOf(opts.stop) + " " + where);
   };
   double error_bound = 0;
   if (horizon) {
@@ -143,7 +143,8 @@ diag::Expected<Evaluation> Solve(const ir::Model& m, const System& sys, int num_
 // systems, or under a deadline those over kDirectMaxDim unknowns, with no horizon and gamma < 1.
 bool MatrixFree(const ir::Model& m, int64_t dim, const EvaluateOptions& opts) {
   if (opts.iterative || opts.horizon || m.discount >= 1.0) return false;
-  const bool budgeted = opts.stop && (opts.stop->HasDeadline() || StopControl::Interrupted());
+  const bool budgeted =
+      opts.stop && (opts.stop->HasDeadline() || (opts.stop->HeedsInterrupt() && StopControl::Interrupted()));
   return dim > kDirectMaxDimUnbudgeted || (budgeted && dim > kDirectMaxDim);
 }
 
@@ -176,7 +177,7 @@ diag::Expected<Eigen::VectorXd> SolveValues(const ir::Model& m, const ApplyFn& a
   if (sol.stopped) {
     if (!opts.bound_when_cut)
       return diag::Error(std::string("policy evaluation stopped by ") +
-                         (StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                         StopControl::CauseOf(opts.stop) +
                          " before it converged");
     ev->error_bound = std::max(sol.bound, std::numeric_limits<double>::min());
   }

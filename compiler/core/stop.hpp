@@ -16,7 +16,20 @@ class StopControl {
     if (time_limit_seconds) deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
                                             std::chrono::duration<double>(*time_limit_seconds));
   }
-  bool ShouldStop() const { return Interrupted() || TimedOut(); }
+  /// A control that stops at its deadline only: the work after the solver (extraction,
+  /// certification) runs on after the first Ctrl-C, which stopped the solver; the second one
+  /// ends the process (InstallSignalHandler).
+  static StopControl DeadlineOnly(std::optional<double> time_limit_seconds) {
+    StopControl s(time_limit_seconds);
+    s.heeds_interrupt_ = false;
+    return s;
+  }
+  bool ShouldStop() const { return (heeds_interrupt_ && Interrupted()) || TimedOut(); }
+  bool HeedsInterrupt() const { return heeds_interrupt_; }
+  /// What stopped work polling `stop` (null: none given): "an interrupt" or "the time limit".
+  static const char* CauseOf(const StopControl* stop) {
+    return (!stop || stop->heeds_interrupt_) && Interrupted() ? "an interrupt" : "the time limit";
+  }
   bool TimedOut() const { return deadline_ && Clock::now() >= *deadline_; }
   bool HasDeadline() const { return deadline_.has_value(); }
   static bool Interrupted() { return interrupted_.load(std::memory_order_relaxed); }
@@ -32,6 +45,7 @@ class StopControl {
  private:
   Clock::time_point start_;
   std::optional<Clock::time_point> deadline_;
+  bool heeds_interrupt_ = true;
   static std::atomic<bool> interrupted_;
 };
 

@@ -7,6 +7,8 @@
 #include <optional>
 
 #include "pipeline/version.hpp"
+#include "core/progress.hpp"
+#include "core/stop.hpp"
 #include "core/worker_pool.hpp"
 #include "emit/emitters.hpp"
 #include "policy/dump.hpp"
@@ -228,7 +230,9 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   // unbounded: evaluation of large graphs) finish within it.
   solve::SolverOptions so = o.solver;
   so.solver = out.solver;
-  const core::StopControl budget(o.budget ? std::nullopt : so.time_limit);
+  // The first Ctrl-C stops the solver only: the policy found so far is still extracted and
+  // certified within the limit (a second Ctrl-C ends the process: core::StopControl).
+  const core::StopControl budget = core::StopControl::DeadlineOnly(o.budget ? std::nullopt : so.time_limit);
   if (o.policy) {
     out.solved.stats.solver = out.solver;
     if (!o.policy->is_graph) out.solved.value_function = o.policy->vectors;
@@ -258,6 +262,8 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   // certify: the policy graph, evaluated over the finite horizon when there is one (needed at
   // discount 1); without emit a solver that found no vectors has nothing to certify.
   if (!o.policy && !o.emit && out.solved.value_function.vectors.empty() && !out.solved.graph) return out;
+  if (core::StopControl::Interrupted())
+    core::Progress(so.progress).Report("ipomdpc: interrupted: certifying the policy found so far (Ctrl-C again to quit)", true);
   policy::CertifyOptions co;
   co.merge_tolerance = o.merge_tolerance;
   if (!co.merge_tolerance && o.merge_within_gap && !o.policy &&

@@ -55,7 +55,7 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
     out.value_bounds = {lo, hi};
     const bool cost = m.values == ir::Values::kCost;
     out.notes += std::string("ipomdpc: warning: the policy graph's exact evaluation was cut by ") +
-                 (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                 core::StopControl::CauseOf(opts.eval.stop) +
                  "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
                  ", " + sense(cost ? lo : hi) + "]\n";
   } else if (!ev && !opts.merge_tolerance && out.extract.value_bounds) {
@@ -64,7 +64,7 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
     const bool cost = m.values == ir::Values::kCost;
     const double lo = out.value_bounds->first, hi = out.value_bounds->second;
     out.notes += std::string("ipomdpc: warning: the policy graph's exact evaluation was cut by ") +
-                 (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                 core::StopControl::CauseOf(opts.eval.stop) +
                  "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
                  ", " + sense(cost ? lo : hi) + "] (from the extracted graph's evaluation)\n";
   } else if (ev) {

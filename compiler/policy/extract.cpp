@@ -149,7 +149,7 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   if (ev && ev->error_bound > 0) {  // cut: bounds only; the values stay the solver's
     rep.value_bounds = {ev->value_at_start - ev->error_bound, ev->value_at_start + ev->error_bound};
     ev = diag::Error(std::string("policy evaluation stopped by ") +
-                     (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
+                     core::StopControl::CauseOf(eval.stop) +
                      " (value within [" + Fmt(rep.value_bounds->first) + ", " +
                      Fmt(rep.value_bounds->second) + "])");
   }
@@ -265,7 +265,8 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   // (each node looks one step ahead at the final set), but not always.
   PolicyGraph g = ByBeliefs(m, vf, start_vec);
   Finish(m, g, Visits{}, 0, eval, rep);
-  if (!use_successors || (rep.evaluated && !rep.lost_value) || core::StopControl::Interrupted()) return g;
+  const bool stopped = eval.stop ? eval.stop->ShouldStop() : core::StopControl::Interrupted();
+  if (!use_successors || (rep.evaluated && !rep.lost_value) || stopped) return g;
   if (eval.stop && eval.stop->HasDeadline() && eval.stop->Remaining() < PlansSeconds(m, K)) {
     // Under a time limit: only when the plans' graph can be built and certified in time.
     rep.message += std::string(rep.message.empty() ? "" : "; ") +

@@ -166,7 +166,7 @@ TEST(ExitCodes, TimeLimitGivesThreeAndWritesOnlyWhenAsked) {
   fs::remove_all(dir);
 }
 
-// SIGINT on compile: 130, as shells expect, and no header.
+// SIGINT on compile: 130, as shells expect, and no header (unless --write-partial: then a certified one).
 TEST(ExitCodes, SigintOnCompileGives130AndNoHeader) {
   const fs::path dir = Scratch("sigint");
   const CliRun r = Ipc({"compile", kBench + "hallway.POMDP", "--time-limit", "60", "-o", "h.hpp"}, dir, 2.0);
@@ -176,6 +176,15 @@ TEST(ExitCodes, SigintOnCompileGives130AndNoHeader) {
   const CliRun s = Ipc({"solve", kBench + "hallway.POMDP", "--time-limit", "60"}, dir, 2.0);
   EXPECT_EQ(s.code, 130) << s.err;
   EXPECT_TRUE(Has(s.out, "run:             partial (interrupted)")) << s.out;
+  // The first Ctrl-C stops the solver only: the policy found so far is still certified.
+  EXPECT_TRUE(std::regex_search(s.out, std::regex(R"(certified value: +-?[0-9])"))) << s.out;
+  const CliRun w = Ipc({"compile", kBench + "hallway.POMDP", "--time-limit", "60", "-o", "h.hpp", "--write-partial"},
+                       dir, 2.0);
+  EXPECT_EQ(w.code, 130) << w.err;
+  ASSERT_TRUE(fs::exists(dir / "h.hpp")) << w.err;
+  const std::string header = ReadFile(dir / "h.hpp");
+  EXPECT_TRUE(Has(header, "kRunComplete = false;"));
+  EXPECT_TRUE(std::regex_search(header, std::regex(R"(//   certified value: -?[0-9])"))) << header.substr(0, 900);
   fs::remove_all(dir);
 }
 
