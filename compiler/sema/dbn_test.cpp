@@ -69,6 +69,7 @@ Program ResolveFile(const std::string& file) {
   diag::Sink sink;
   auto p = Resolve(*ast, {}, sink);
   EXPECT_TRUE(p.ok());
+  NameRangeValues(*p);
   return std::move(p).value();
 }
 

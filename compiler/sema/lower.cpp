@@ -605,6 +605,7 @@ diag::Expected<ir::Model> Lower(const ast::File& file, const LowerOptions& opts,
   if (!program) return program.take_error();
   // Estimated from the declared sizes before anything is allocated.
   if (auto too_big = CheckModelSize(*program, opts.max_memory)) return std::move(*too_big);
+  NameRangeValues(*program);
   auto model = LowerProgram(*program, sink);
   if (!model) return model;
   if (auto error = ir::FirstValidationError(*model, opts.validate, sink, DeclarationOf(*program)))

@@ -103,7 +103,11 @@ struct Component {
   Type type;                        ///< bool, int (range lo..hi) or enum
   int lo = 0;                       ///< value of index 0 (int ranges), 0 otherwise
   std::vector<std::string> labels;  ///< names in the IR ("level3", "victim0", "exploit")
-  int size() const { return static_cast<int>(labels.size()); }
+  /// An int range's labels (label prefix + value) are made by NameRangeValues only once the
+  /// model's size is checked: a range may declare millions of values. Until then: its size.
+  int range_size = 0;
+  std::string range_prefix;
+  int size() const { return labels.empty() ? range_size : static_cast<int>(labels.size()); }
 };
 
 struct ObsComponent {
@@ -154,5 +158,9 @@ struct Define {
 /// Resolves names, checks types, folds parameters (with -D overrides applied). Warnings
 /// (unused parameters) go to `sink`; the first error is returned.
 diag::Expected<Program> Resolve(const ast::File& file, const std::vector<Define>& defines, diag::Sink& sink);
+
+/// Makes the labels of the int ranges (Component::range_size) before lowering; Lower calls it
+/// after CheckModelSize.
+void NameRangeValues(Program& program);
 
 }  // namespace ipomdpc::sema

@@ -183,8 +183,8 @@ class Resolver {
             Fail(sf.lo->loc, "the range of '" + c.name + "' has more than 10 million values");
           c.type = Type{Type::kInt};
           c.lo = lo;
-          c.labels.reserve(static_cast<size_t>(hi - lo) + 1);  // up to 10 million: no regrowth copies
-          for (int v = lo; v <= hi; ++v) c.labels.push_back(prefix + std::to_string(v));
+          c.range_size = hi - lo + 1;  // labelled by NameRangeValues, after the size checks
+          c.range_prefix = prefix;
           break;
         }
         case ast::StateFactor::Type::kEnum:
@@ -403,6 +403,14 @@ diag::Expected<Program> Resolve(const ast::File& file, const std::vector<Define>
     return Resolver(file, defines, sink).Run();
   } catch (ResolveError& f) {
     return std::move(f.d);
+  }
+}
+
+void NameRangeValues(Program& program) {
+  for (Component& c : program.comps) {
+    if (!c.labels.empty() || c.range_size == 0) continue;
+    c.labels.reserve(static_cast<size_t>(c.range_size));
+    for (int i = 0; i < c.range_size; ++i) c.labels.push_back(c.range_prefix + std::to_string(c.lo + i));
   }
 }
 
