@@ -67,6 +67,10 @@ struct SolveStats {
   /// rounding, and (nlp) whether no NLP optimum beat the warm start it was given.
   std::optional<double> stochastic_value;
   bool from_warm_start = false;
+  /// bnb: no deterministic controller of at most the node budget is worth more at b0 than
+  /// `controller_bound` (its graph's value when the search finished: `converged`, optimal among
+  /// them); unset for the other solvers.
+  std::optional<double> controller_bound;
   /// Point-based solvers: how T_a w and the FIB backup ran ("flat" or "factored", ir/dbn_choice.hpp;
   /// empty for the other solvers), and how many belief updates (every successor of a belief and
   /// action) ran on each kernel.

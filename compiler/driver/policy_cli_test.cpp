@@ -172,15 +172,38 @@ TEST(Pareto, JsonIsDeterministicAndTimingIsOptIn) {
   for (const auto& p : j) {
     EXPECT_FALSE(p.contains("seconds"));
     ASSERT_TRUE(p.contains("nodes") && p.contains("value") && p.contains("graph_nodes"));
+    ASSERT_TRUE(p.contains("optimal") && p.contains("bound") && p.contains("bound_source") && p.contains("complete"));
     EXPECT_LE(p["graph_nodes"].get<int>(), p["nodes"].get<int>());
+    // Up to 4 nodes the branch and bound finishes: proven, bound = value.
+    EXPECT_TRUE(p["optimal"].get<bool>());
+    EXPECT_EQ(p["bound_source"], "bnb");
+    EXPECT_NEAR(p["bound"].get<double>(), p["value"].get<double>(), 1e-9);
+    EXPECT_TRUE(p["complete"].get<bool>());
     EXPECT_LE(p["value"].get<double>(), kTigerUpper);
     EXPECT_GE(p["value"].get<double>(), last);
     last = p["value"];
   }
   EXPECT_NEAR(j[0]["value"].get<double>(), -20.0, 1e-9);  // one node: always listen
+  // Four nodes: above the -16.749 BPI and the NLP found before the search (its optimum).
+  EXPECT_GT(j[2]["value"].get<double>(), -16.0);
   CliRun t = Ipomdpc(args + " --timing");
   ASSERT_EQ(t.code, 0) << t.err;
   for (const auto& p : nlohmann::json::parse(t.out)) EXPECT_TRUE(p["seconds"].is_number());
+}
+
+// A search cut by its limit: the point says so (not optimal, the search's bound above its
+// value); the budgets after it skip the search (bound: the FIB). BPI and the NLP were not cut:
+// exit 0.
+TEST(Pareto, ACutSearchIsNotClaimedOptimal) {
+  CliRun r = Ipomdpc("pareto " + kPomdp + "tiger.95.POMDP --max-nodes 7,8 --no-nlp --bnb-time-limit 0.5 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_FALSE(j[0]["optimal"].get<bool>());
+  EXPECT_EQ(j[0]["bound_source"], "bnb");
+  EXPECT_GT(j[0]["bound"].get<double>(), j[0]["value"].get<double>());
+  EXPECT_FALSE(j[1]["optimal"].get<bool>());
+  EXPECT_EQ(j[1]["bound_source"], "fib");
 }
 
 }  // namespace

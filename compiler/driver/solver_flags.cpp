@@ -111,7 +111,8 @@ void AddSolverFlags(CLI::App* cmd, SolverFlags& f) {
       ->check(NonNegative());
   cmd->add_option("--max-nodes", f.max_nodes,
                   "Controller solvers: node budget (default: " + std::to_string(o.controller.bpi_max_nodes) +
-                      " for bpi, " + std::to_string(o.controller.nlp_max_nodes) + " for nlp)")
+                      " for bpi, " + std::to_string(o.controller.nlp_max_nodes) + " for nlp, " +
+                      std::to_string(o.controller.bnb_max_nodes) + " for bnb)")
       ->check(Positive(true));
   cmd->add_option("--restarts", f.restarts,
                   "nlp: restarts (default: " + std::to_string(o.controller.nlp.restarts) + ")")

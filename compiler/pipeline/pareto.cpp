@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "pipeline/pipeline.hpp"
+#include "solve/point/bounds.hpp"
 
 namespace ipomdpc::pipeline {
 
@@ -16,8 +17,12 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
   core::PolicyGraph best_graph;
   double best_value = -std::numeric_limits<double>::infinity();
   std::string best_solver;
+  bool bnb_finishes = popts.use_bnb;  // until a search does not finish within its limit
+  std::optional<double> fib;          // the fast informed bound at b0, when needed
   for (int n : budgets) {
     if (n < 1) return diag::Error("node budgets must be at least 1");
+    // BPI, the search and the NLP share the budget's limit: the search gets kParetoBnbShare of
+    // what BPI left (at most popts.bnb_time_limit), the NLP the rest.
     const core::StopControl stop(popts.time_limit_per_point);
     Options o;
     o.solver = base;
@@ -43,14 +48,44 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
     if (!bpi) return bpi.take_error();
     p.bpi_stochastic_value = bpi->solved.stats.stochastic_value.value_or(0.0);
     if (auto e = consider(*bpi)) return *e;
+    if (!bpi->complete) p.complete = false;
+    if (bnb_finishes && !core::StopControl::Interrupted()) {
+      // Seeded with the best graph so far (at most n nodes: minimized, from this budget or a
+      // smaller one), on its share of the limit.
+      std::optional<double> bnb_limit = popts.bnb_time_limit;
+      if (stop.HasDeadline()) {
+        const double share = std::max(0.0, stop.Remaining()) * (popts.use_nlp ? kParetoBnbShare : 1.0);
+        bnb_limit = std::min(bnb_limit.value_or(share), share);
+      }
+      const core::StopControl bstop(bnb_limit);
+      Options b = o;
+      b.budget = &bstop;
+      b.solver.solver = "bnb";
+      b.solver.controller.warm_start = std::make_shared<const core::PolicyGraph>(best_graph);
+      auto bnb = Run(m, b);
+      if (!bnb) return bnb.take_error();
+      if (auto e = consider(*bnb)) return *e;
+      p.optimal = bnb->solved.stats.converged;
+      p.bound = bnb->solved.stats.controller_bound.value_or(best_value);
+      p.bound_source = "bnb";
+      if (!p.optimal) bnb_finishes = false;
+      if (bnb->cut == Cut::kInterrupt) p.complete = false;
+    }
+    if (p.bound_source.empty()) {
+      if (!fib) fib = solve::point::ComputeInitialBounds(m).fib;
+      p.bound = *fib;
+      p.bound_source = "fib";
+    }
     if (popts.use_nlp && !stop.ShouldStop()) {
       o.solver.solver = "nlp";
-      o.solver.controller.warm_start = std::make_shared<const core::PolicyGraph>(*bpi->solved.graph);
+      o.solver.controller.warm_start = std::make_shared<const core::PolicyGraph>(best_graph);
       auto nlp = Run(m, o);
       if (!nlp) return nlp.take_error();
+      if (!nlp->complete) p.complete = false;
       if (!nlp->solved.stats.from_warm_start)
         if (auto e = consider(*nlp)) return *e;
     }
+    p.bound = std::max(p.bound, best_value);
     p.nodes = best_graph.num_nodes();
     p.value = best_value;
     p.solver = best_solver;

@@ -1,9 +1,14 @@
 #pragma once
 // Certified value against node budget: for each budget N (ascending), the pipeline's solve and
-// certify stages with bounded policy iteration of N nodes, then (optionally) with the controller
-// NLP warm-started from BPI's graph; the better certified (deterministic, minimized) graph is the
-// budget's point. A budget's point is never below a smaller budget's (a smaller graph fits a
-// larger budget).
+// certify stages with bounded policy iteration of N nodes, then branch and bound over the
+// deterministic controllers of at most N nodes (solve/controller/bnb.hpp; seeded with the best
+// graph so far, on kParetoBnbShare of the time BPI left), then (optionally) the controller NLP warm-started from
+// the best graph so far (BPI's or the search's); the best certified (deterministic, minimized)
+// graph is the budget's point. A budget's point is never below a smaller budget's (a smaller
+// graph fits a larger budget), nor below the deterministic optimum of its size when the search
+// finished (it is then that optimum: `optimal`). Once the search does not finish within its
+// limit at a budget, the larger budgets skip it (their spaces are larger) and their bound is the
+// fast informed bound at b0, which holds for every policy.
 
 #include <optional>
 #include <string>
@@ -20,17 +25,35 @@ struct ParetoPoint {
   int max_nodes = 0;                ///< the budget
   int nodes = 0;                    ///< nodes of the minimized graph (<= max_nodes)
   double value = 0;                 ///< its exact value at the start belief
-  std::string solver;               ///< "bpi" or "nlp": which produced it
+  std::string solver;               ///< "bpi", "bnb" or "nlp": which produced it (a smaller budget's when none beat it)
   double seconds = 0;               ///< time spent on this budget
   double bpi_stochastic_value = 0;  ///< BPI's stochastic controller value (for reference)
-  core::PolicyGraph graph;          ///< the minimized graph, with its exact values
+  /// The branch and bound finished at this budget: `value` is the best value of a deterministic
+  /// controller of at most max_nodes nodes.
+  bool optimal = false;
+  /// No deterministic controller of at most max_nodes nodes is worth more than this at b0 (=
+  /// value when optimal): the search's certified bound, or, without one, the fast informed
+  /// bound at b0.
+  double bound = 0;
+  std::string bound_source;  ///< "bnb" or "fib"
+  /// No time limit cut this budget's BPI or NLP (the search's own limit is not a cut: it is
+  /// said by `optimal` and `bound`).
+  bool complete = true;
+  core::PolicyGraph graph;  ///< the minimized graph, with its exact values
 };
 
 struct ParetoOptions {
   bool use_nlp = true;
+  bool use_bnb = true;
   int nlp_restarts = solve::kParetoNlpRestarts;
-  std::optional<double> time_limit_per_point;  ///< seconds, for a budget's BPI and NLP together
+  /// Seconds for a budget's BPI, search and NLP together. A limit that cuts BPI or the NLP makes
+  /// the point incomplete; one that cuts the search makes it not `optimal` (with its bound).
+  std::optional<double> time_limit_per_point;
+  std::optional<double> bnb_time_limit;  ///< at most this many seconds for a budget's search
 };
+
+/// The share of a budget's limit left after BPI that the search may use when the NLP follows.
+inline constexpr double kParetoBnbShare = 0.75;
 
 /// `base` holds every other solver setting (seed, progress, the controller schedules).
 diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::vector<int> budgets,

@@ -129,13 +129,60 @@ TEST(ParetoFront, PointsAreCertifiedAndMonotone) {
   for (size_t i = 0; i < pts->size(); ++i) {
     const auto& p = (*pts)[i];
     EXPECT_LE(p.nodes, p.max_nodes);
-    EXPECT_EQ(p.solver, "bpi");
+    EXPECT_TRUE(p.solver == "bpi" || p.solver == "bnb") << p.solver;
+    EXPECT_TRUE(p.optimal);  // the branch and bound finishes on tiger.95 up to 4 nodes
+    EXPECT_EQ(p.bound_source, "bnb");
+    EXPECT_NEAR(p.bound, p.value, 1e-9);
     auto ev = core::Evaluate(m, p.graph);
     ASSERT_TRUE(ev.ok());
     EXPECT_NEAR(ev->value_at_start, p.value, 1e-9);
     if (i > 0) {
       EXPECT_GE(p.value, (*pts)[i - 1].value);
     }
+  }
+}
+
+// With the branch and bound, every budget up to 5 nodes (the size of tiger.95's minimized exact
+// policy graph) is proven optimal among deterministic controllers, the curve is monotone, and it
+// reaches the exact optimal value (19.371368, pomdp-solve) at 5 nodes. The 4-node point is above
+// what BPI and the NLP found alone (-16.749 before the search).
+TEST(ParetoFront, BranchAndBoundProvesEachBudgetAndReachesTheExactOptimum) {
+  const ir::Model m = support::Tiger95();
+  solve::SolverOptions base;
+  ParetoOptions po;
+  po.use_nlp = false;
+  po.bnb_time_limit = 120;
+  auto pts = ParetoFront(m, {1, 2, 3, 4, 5}, base, po);
+  ASSERT_TRUE(pts.ok()) << pts.error().message;
+  ASSERT_EQ(pts->size(), 5u);
+  for (size_t i = 0; i < pts->size(); ++i) {
+    const auto& p = (*pts)[i];
+    SCOPED_TRACE(p.max_nodes);
+    EXPECT_TRUE(p.optimal);
+    EXPECT_TRUE(p.complete);
+    EXPECT_GE(p.bound, p.value);
+    if (i > 0) {
+      EXPECT_GE(p.value, (*pts)[i - 1].value);
+    }
+  }
+  EXPECT_GT((*pts)[3].value, -16.749 + 1.0);
+  EXPECT_NEAR((*pts)[4].value, 19.371368, 1e-6);
+}
+
+// Without the search the bound is the fast informed bound at b0 and nothing is claimed optimal.
+TEST(ParetoFront, WithoutTheSearchTheBoundIsTheFastInformedBound) {
+  const ir::Model m = support::Tiger95();
+  solve::SolverOptions base;
+  ParetoOptions po;
+  po.use_nlp = false;
+  po.use_bnb = false;
+  auto pts = ParetoFront(m, {1, 2}, base, po);
+  ASSERT_TRUE(pts.ok()) << pts.error().message;
+  for (const auto& p : *pts) {
+    EXPECT_FALSE(p.optimal);
+    EXPECT_EQ(p.bound_source, "fib");
+    EXPECT_GE(p.bound, 19.371368);  // an upper bound on V*(b0)
+    EXPECT_EQ(p.solver, "bpi");
   }
 }
 

@@ -42,6 +42,7 @@ std::string CanonicalSettings(const SolverOptions& o) {
   // keeps the hash it always had.
   IfChanged(t, "bpi-max-nodes", c.bpi_max_nodes, d.bpi_max_nodes);
   IfChanged(t, "nlp-max-nodes", c.nlp_max_nodes, d.nlp_max_nodes);
+  IfChanged(t, "bnb-max-nodes", c.bnb_max_nodes, d.bnb_max_nodes);
   IfChanged(t, "bpi-max-iterations", c.bpi.max_iterations, d.bpi.max_iterations);
   IfChanged(t, "bpi-time-share", c.bpi.time_share, d.bpi.time_share);
   IfChanged(t, "bpi-improve-tolerance", c.bpi.improve_tolerance, d.bpi.improve_tolerance);

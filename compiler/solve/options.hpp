@@ -80,17 +80,18 @@ struct NlpSettings {
   bool derivative_test = false;
 };
 
-/// Controller solvers: bpi and nlp (docs/policy.md).
+/// Controller solvers: bpi, nlp and bnb (docs/policy.md).
 struct ControllerOptions {
   std::optional<int> max_nodes;  ///< --max-nodes; unset: the solver's default below
   int bpi_max_nodes = 16;        ///< bpi's node budget when max_nodes is unset
   int nlp_max_nodes = 4;         ///< nlp's (the NLP's size grows with N^2 |A| |Z|)
+  int bnb_max_nodes = 3;         ///< bnb's (the search space grows like (|A| N^|Z|)^N / N!)
   BpiSchedule bpi;
   PolishSchedule polish;
   NlpSettings nlp;
-  /// nlp only: restart 0 starts near this graph instead of near a BPI run of its own (pareto
-  /// hands over the BPI graph it has just certified). Not a setting: it is the graph BPI would
-  /// find with the same options.
+  /// nlp: restart 0 starts near this graph instead of near a BPI run of its own (pareto hands
+  /// over the better of the BPI and branch-and-bound graphs it has just certified). bnb: the
+  /// first incumbent (a finished search's result does not depend on it). Not a setting.
   std::shared_ptr<const core::PolicyGraph> warm_start;
 };
 

@@ -280,7 +280,9 @@ TEST(ResourceLimits, TimeLimitBoundsAParetoBudget) {
       {"pareto", kBench + "/pomdp/hallway.POMDP", "--max-nodes", "8", "--time-limit", "2", "--json"}, dir, -1,
       120, /*deadline=*/2.0);
   ExpectStopsWithin(r, "pareto --max-nodes 8 --time-limit 2");
-  EXPECT_EQ(r.code, 0) << r.err;
+  // 3 when the limit cut BPI or the NLP (said on stderr), 0 when they ended within it.
+  EXPECT_TRUE(r.code == 0 || r.code == 3) << r.code << r.err;
+  EXPECT_EQ(r.code == 3, r.err.find("the time limit (--time-limit 2) cut budget 8") != std::string::npos) << r.err;
   ExpectFinite(r.out, "pareto output");
   EXPECT_NE(r.out.find("\"max_nodes\": 8,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"value\": "), std::string::npos) << r.out;
@@ -303,7 +305,8 @@ TEST(ResourceLimits, CtrlCStopsAHardExactSolveWithAResult) {
 // `pareto`: a clean exit within 1 s with the best result written. The NLP (8 nodes; with
 // --time-limit 2 its Ipopt run starts after about 1 s) sits in an uninterruptible Ipopt
 // factorization when the SIGINT comes at 1.3 s; the report must say "interrupted", not "time
-// limit", so the limit is not what stopped it. `pareto` stops after the interrupted budget.
+// limit", so the limit is not what stopped it. `pareto` stops after the interrupted budget and
+// exits 130.
 TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
   const fs::path dir = TempDir("sigint_families");
   const std::string hallway = kBench + "/pomdp/hallway.POMDP";
@@ -328,7 +331,7 @@ TEST(ResourceLimits, CtrlCStopsPointBasedControllerAndParetoWithAResult) {
                            /*sigint_after=*/1.3);
   ASSERT_GE(p.sigint_at, 0) << "finished before the SIGINT: " << p.err;
   ExpectStopsWithin(p, "pareto, SIGINT");
-  EXPECT_EQ(p.code, 0) << p.err;
+  EXPECT_EQ(p.code, 130) << p.err;
   EXPECT_NE(p.out.find("\"max_nodes\": 8,"), std::string::npos)
       << "the interrupted budget's point: " << p.out;
   EXPECT_EQ(p.out.find("\"max_nodes\": 16,"), std::string::npos)

@@ -5,6 +5,7 @@ add_library(ipomdpc_solve_controller STATIC
   lp.cpp
   controller_common.cpp
   bpi.cpp
+  bnb.cpp
   child_process.cpp
   nlp_problem.cpp
   nlp_controller.cpp
@@ -16,6 +17,6 @@ target_link_libraries(ipomdpc_solve_controller
 
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_controller_test
-    SOURCES controller_solvers_test.cpp
+    SOURCES controller_solvers_test.cpp bnb_test.cpp
     LIBS ipomdpc_solve ipomdpc_solve_controller ipomdpc_policy ipomdpc_test_support)
 endif()

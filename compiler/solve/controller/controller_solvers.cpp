@@ -1,5 +1,8 @@
 #include "solve/controller/controller_solvers.hpp"
 
+#include <algorithm>
+
+#include "solve/controller/bnb.hpp"
 #include "solve/controller/bpi.hpp"
 #include "solve/controller/controller_common.hpp"
 #include "solve/controller/nlp_controller.hpp"
@@ -73,6 +76,25 @@ class NlpSolver final : public Solver {
   SolverOptions opts_;
 };
 
+class BnbSolver final : public Solver {
+ public:
+  explicit BnbSolver(SolverOptions o) : opts_(std::move(o)) {}
+  diag::Expected<SolveResult> operator()(const ir::Model& m, const StopControl& stop) override {
+    auto r = controller::RunBnb(m, opts_, stop, opts_.controller.warm_start.get());
+    if (!r) return r.take_error();
+    SolveResult out = Hand(std::move(r->graph), r->value, r->value, "bnb", static_cast<int>(std::min<int64_t>(
+                                                                             r->evaluated, 2'000'000'000)),
+                           stop);
+    out.stats.converged = r->optimal;
+    out.stats.controller_bound = r->upper;
+    out.stats.stochastic_value.reset();
+    return out;
+  }
+
+ private:
+  SolverOptions opts_;
+};
+
 }  // namespace
 
 void RegisterControllerSolvers(SolverRegistry& registry) {
@@ -81,6 +103,9 @@ void RegisterControllerSolvers(SolverRegistry& registry) {
   });
   registry.emplace_back("nlp", [](const SolverOptions& o) -> std::unique_ptr<Solver> {
     return std::make_unique<NlpSolver>(o);
+  });
+  registry.emplace_back("bnb", [](const SolverOptions& o) -> std::unique_ptr<Solver> {
+    return std::make_unique<BnbSolver>(o);
   });
 }
 
