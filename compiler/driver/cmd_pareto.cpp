@@ -3,7 +3,7 @@
 // Certified value against node budget (pipeline/pareto.hpp): the curve a firmware engineer with
 // a flash budget needs, with what is proven. JSON: a list of objects
 //   {"max_nodes": N, "nodes": N, "graph_nodes": n, "value": v, "solver": "bpi"|"bnb"|"nlp",
-//    "optimal": bool, "bound": u, "bound_source": "bnb"|"fib", "complete": bool,
+//    "optimal": bool, "bound": u, "bound_source": "bnb"|"sawtooth"|"fib", "complete": bool,
 //    "bpi_stochastic_value": w}
 // where "nodes" is the budget N, "graph_nodes" the minimized graph's actual node count, "optimal"
 // whether the branch and bound proved v the best value of a deterministic controller of at most N
@@ -81,14 +81,15 @@ int Run(ParetoCommand& c) {
   } else {
     std::string s =
         fmt::format("{}: certified value (exact, deterministic graph) by node budget\n", model->name);
-    s += fmt::format("{:>9} {:>11} {:>14} {:>7} {:>8} {:>14} {:>5}{}\n", "max-nodes", "graph-nodes", "value",
+    s += fmt::format("{:>9} {:>11} {:>14} {:>7} {:>8} {:>14} {:>8}{}\n", "max-nodes", "graph-nodes", "value",
                      "solver", "optimal", "bound", "from", c.timing ? fmt::format(" {:>9}", "seconds") : "");
     for (const auto& p : *pts)
-      s += fmt::format("{:>9} {:>11} {:>14.6f} {:>7} {:>8} {:>14.6f} {:>5}{}{}\n", p.max_nodes, p.nodes, p.value,
+      s += fmt::format("{:>9} {:>11} {:>14.6f} {:>7} {:>8} {:>14.6f} {:>8}{}{}\n", p.max_nodes, p.nodes, p.value,
                        p.solver, p.optimal ? "yes" : "no", p.bound, p.bound_source,
                        c.timing ? fmt::format(" {:>9.2f}", p.seconds) : "", p.complete ? "" : "  (cut)");
     s += "optimal: proven best among deterministic controllers of at most max-nodes nodes (branch and bound); "
-         "bound: none of them is worth more\n";
+         "bound: none of them is worth more (from: bnb, the search; sawtooth or fib, an upper bound on every "
+         "policy)\n";
     std::fputs(s.c_str(), stdout);
   }
   if (core::StopControl::Interrupted()) {

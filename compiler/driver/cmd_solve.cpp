@@ -113,6 +113,10 @@ void PrintJson(const ir::Model& m, const pipeline::Result& res) {
       j["value_at_start_minus_certified"] = r.value_function.ValueAt(m.start) - *cert->certified_value;
       if (r.stats.upper) j["upper_minus_certified"] = *r.stats.upper - *cert->certified_value;
     }
+    if (r.stats.controller_bound) {  // bnb: no deterministic controller of the budget is worth more
+      j["controller_bound"] = sense * *r.stats.controller_bound;
+      j["controller_optimal"] = r.stats.converged;
+    }
     if (cert->value_before_merge || res.merge_tolerance) {
       j["merge_tolerance"] = res.merge_tolerance ? nlohmann::ordered_json(*res.merge_tolerance) : nlohmann::ordered_json(0);
       j["policy_graph_nodes_before_merge"] = cert->minimized_nodes;
@@ -141,6 +145,12 @@ void PrintText(const SolveCommand& c, const ir::Model& m, const pipeline::Result
   if (st.lower && st.upper)
     std::printf("bounds:          [%.9g, %.9g], gap %.3g\n", *st.lower, *st.upper, *st.upper - *st.lower);
   std::printf("alpha vectors:   %zu\n", r.value_function.vectors.size());
+  if (st.controller_bound)
+    std::printf("controllers:     %s\n",
+                st.converged ? "optimal among the deterministic controllers of the node budget (branch and bound)"
+                             : ("none of the node budget's deterministic controllers is worth more than " +
+                                ir::FormatDouble(sense * *st.controller_bound) + " (the search was cut)")
+                                   .c_str());
   if (const auto& cert = res.certified) {
     std::printf("policy graph:    %d nodes minimized (%d extracted)\n", cert->graph.num_nodes(),
                 cert->extracted_nodes);

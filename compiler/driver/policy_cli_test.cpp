@@ -191,11 +191,12 @@ TEST(Pareto, JsonIsDeterministicAndTimingIsOptIn) {
   for (const auto& p : nlohmann::json::parse(t.out)) EXPECT_TRUE(p["seconds"].is_number());
 }
 
-// A search cut by its limit: the point says so (not optimal, the search's bound above its
-// value); the budgets after it skip the search (bound: the FIB). BPI and the NLP were not cut:
-// exit 0.
+// A search cut by its limit (cheese.95 with 3 nodes does not finish in 0.5 s): the point says so
+// (not optimal, the search's bound above its value); the budget after it skips the search (bound:
+// the search's upper bound on every policy, at least cheese.95's exact 3.486207). BPI was not
+// cut: exit 0.
 TEST(Pareto, ACutSearchIsNotClaimedOptimal) {
-  CliRun r = Ipomdpc("pareto " + kPomdp + "tiger.95.POMDP --max-nodes 7,8 --no-nlp --bnb-time-limit 0.5 --json");
+  CliRun r = Ipomdpc("pareto " + kPomdp + "cheese.95.POMDP --max-nodes 3,4 --no-nlp --bnb-time-limit 0.5 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j.size(), 2u);
@@ -203,7 +204,9 @@ TEST(Pareto, ACutSearchIsNotClaimedOptimal) {
   EXPECT_EQ(j[0]["bound_source"], "bnb");
   EXPECT_GT(j[0]["bound"].get<double>(), j[0]["value"].get<double>());
   EXPECT_FALSE(j[1]["optimal"].get<bool>());
-  EXPECT_EQ(j[1]["bound_source"], "fib");
+  EXPECT_EQ(j[1]["bound_source"], "sawtooth");
+  EXPECT_GE(j[1]["bound"].get<double>(), 3.486207 - 1e-6);
+  EXPECT_GE(j[1]["value"].get<double>(), j[0]["value"].get<double>());
 }
 
 }  // namespace

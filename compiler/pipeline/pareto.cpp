@@ -1,6 +1,7 @@
 #include "pipeline/pareto.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 
@@ -8,6 +9,11 @@
 #include "solve/point/bounds.hpp"
 
 namespace ipomdpc::pipeline {
+
+namespace {
+// Relative margin within which a value that meets its bound counts as proven (the search's own).
+constexpr double kProvenTolerance = 1e-9;
+}  // namespace
 
 diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::vector<int> budgets,
                                                      const solve::SolverOptions& base, const ParetoOptions& popts) {
@@ -19,6 +25,7 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
   std::string best_solver;
   bool bnb_finishes = popts.use_bnb;  // until a search does not finish within its limit
   std::optional<double> fib;          // the fast informed bound at b0, when needed
+  std::optional<double> upper;        // the search's upper bound on V*(b0), once it ran
   for (int n : budgets) {
     if (n < 1) return diag::Error("node budgets must be at least 1");
     // BPI, the search and the NLP share the budget's limit: the search gets kParetoBnbShare of
@@ -32,12 +39,14 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
     o.budget = &stop;
     ParetoPoint p;
     p.max_nodes = n;
-    // A certified graph replaces the best so far when it is worth more.
+    // A certified graph replaces the best so far when it is worth more (beyond rounding: on a tie
+    // the smaller, earlier graph stays).
     auto consider = [&](const Result& r) -> std::optional<diag::Diagnostic> {
       if (!r.certified->certified_value)
         return diag::Error(r.solver + " with " + std::to_string(n) + " nodes: " + r.certified->notes);
-      if (*r.certified->certified_value > best_value) {
-        best_value = *r.certified->certified_value;
+      const double v = *r.certified->certified_value;
+      if (best_graph.num_nodes() == 0 || v > best_value + kProvenTolerance * std::max(1.0, std::abs(best_value))) {
+        best_value = v;
         best_graph = r.certified->graph;
         best_solver = r.solver;
       }
@@ -68,10 +77,14 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
       p.optimal = bnb->solved.stats.converged;
       p.bound = bnb->solved.stats.controller_bound.value_or(best_value);
       p.bound_source = "bnb";
+      if (bnb->solved.stats.upper) upper = std::min(upper.value_or(*bnb->solved.stats.upper), *bnb->solved.stats.upper);
       if (!p.optimal) bnb_finishes = false;
       if (bnb->cut == Cut::kInterrupt) p.complete = false;
     }
-    if (p.bound_source.empty()) {
+    if (p.bound_source.empty() && upper) {
+      p.bound = *upper;
+      p.bound_source = "sawtooth";
+    } else if (p.bound_source.empty()) {
       if (!fib) fib = solve::point::ComputeInitialBounds(m).fib;
       p.bound = *fib;
       p.bound_source = "fib";
@@ -94,6 +107,20 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
     out.push_back(std::move(p));
     if (core::StopControl::Interrupted()) break;
   }
+  // A graph found at a larger budget that fits a smaller one (the NLP at 6 nodes may find a
+  // 4-node graph better than budget 4's) is that budget's point too.
+  for (auto& p : out)
+    for (const auto& q : out)
+      if (q.nodes <= p.max_nodes && q.value > p.value) {
+        p.value = q.value;
+        p.nodes = q.nodes;
+        p.graph = q.graph;
+        p.solver = q.solver;
+        p.bound = std::max(p.bound, p.value);
+      }
+  // A value that reaches an upper bound on every policy (sawtooth, fib) is optimal outright.
+  for (auto& p : out)
+    if (p.value >= p.bound - kProvenTolerance * std::max(1.0, std::abs(p.value))) p.optimal = true;
   return out;
 }
 

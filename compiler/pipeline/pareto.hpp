@@ -5,10 +5,11 @@
 // graph so far, on kParetoBnbShare of the time BPI left), then (optionally) the controller NLP warm-started from
 // the best graph so far (BPI's or the search's); the best certified (deterministic, minimized)
 // graph is the budget's point. A budget's point is never below a smaller budget's (a smaller
-// graph fits a larger budget), nor below the deterministic optimum of its size when the search
+// graph fits a larger budget), nor below a graph found at a larger budget that fits it, nor below the deterministic optimum of its size when the search
 // finished (it is then that optimum: `optimal`). Once the search does not finish within its
 // limit at a budget, the larger budgets skip it (their spaces are larger) and their bound is the
-// fast informed bound at b0, which holds for every policy.
+// search's upper bound on V*(b0) (the backed-up sawtooth), which holds for every policy; without
+// a search (use_bnb false), the fast informed bound at b0.
 
 #include <optional>
 #include <string>
@@ -28,14 +29,15 @@ struct ParetoPoint {
   std::string solver;               ///< "bpi", "bnb" or "nlp": which produced it (a smaller budget's when none beat it)
   double seconds = 0;               ///< time spent on this budget
   double bpi_stochastic_value = 0;  ///< BPI's stochastic controller value (for reference)
-  /// The branch and bound finished at this budget: `value` is the best value of a deterministic
-  /// controller of at most max_nodes nodes.
+  /// `value` is proven the best value of a deterministic controller of at most max_nodes nodes:
+  /// the branch and bound finished at this budget, or the value meets (within a relative 1e-9)
+  /// an upper bound on every policy.
   bool optimal = false;
   /// No deterministic controller of at most max_nodes nodes is worth more than this at b0 (=
-  /// value when optimal): the search's certified bound, or, without one, the fast informed
-  /// bound at b0.
+  /// value when optimal): the search's certified bound, or, without one, an upper bound on
+  /// V*(b0): the search's sawtooth from a smaller budget, else the fast informed bound.
   double bound = 0;
-  std::string bound_source;  ///< "bnb" or "fib"
+  std::string bound_source;  ///< "bnb", "sawtooth" or "fib"
   /// No time limit cut this budget's BPI or NLP (the search's own limit is not a cut: it is
   /// said by `optimal` and `bound`).
   bool complete = true;

@@ -41,7 +41,7 @@ constexpr double kRelativeTolerance = 1e-9;
 // V* (the Bellman operator is monotone and V* its fixed point), so U stays one throughout.
 constexpr int kUpperBeliefs = 1000;
 constexpr int kUpperSweeps = 60;
-constexpr size_t kUpperCache = 1 << 20;
+constexpr size_t kUpperCache = size_t{1} << 17;  // remembered beliefs (then forgotten at once)
 
 class UpperBound {
  public:
@@ -134,6 +134,7 @@ class Search {
   double Run() {
     count_ = 1;
     const double root = Upper(m_.start);
+    root_ = root;
     open_ = kNegInf;
     finished_ = Descend(0, -1);
     if (!finished_) open_ = std::max(open_, root);
@@ -142,6 +143,7 @@ class Search {
   }
 
   bool finished() const { return finished_; }
+  double root() const { return root_; }
   const core::PolicyGraph& best() const { return best_; }
   double best_value() const { return best_value_; }
   int64_t bounded() const { return bounded_; }
@@ -302,6 +304,7 @@ class Search {
   core::PolicyGraph best_;
   double best_value_ = kNegInf;
   double open_ = kNegInf;
+  double root_ = 0;
   bool finished_ = false;
   int64_t bounded_ = 0, evaluated_ = 0;
 };
@@ -334,6 +337,7 @@ diag::Expected<BnbResult> RunBnb(const ir::Model& m, const SolverOptions& opts, 
   out.graph = search.best();
   out.value = search.best_value();
   if (out.optimal) out.upper = out.value;
+  out.policy_upper = search.root();
   out.bounded = search.bounded();
   out.evaluated = search.evaluated();
   out.seconds = stop.Elapsed();

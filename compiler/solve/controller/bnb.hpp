@@ -46,6 +46,8 @@ struct BnbResult {
   /// equal to `value` when the search finished (optimal).
   double upper = 0;
   bool optimal = false;  ///< the search finished: `graph` is optimal among them (within 1e-9 relative)
+  /// U(b0): the search's upper bound on the POMDP's optimal value at b0 (every policy, any size).
+  double policy_upper = 0;
   int64_t bounded = 0;    ///< partial controllers bounded
   int64_t evaluated = 0;  ///< complete controllers evaluated exactly
   double seconds = 0;

@@ -124,6 +124,9 @@ TEST(Bnb, TigerFiveNodesReachTheExactOptimum) {
   EXPECT_TRUE(r.optimal);
   EXPECT_NEAR(r.value, kTigerExact, 1e-6);
   ExpectConsistent(m, r, 5);
+  // The search's upper bound on V*(b0) is one.
+  EXPECT_GE(r.policy_upper, kTigerExact - 1e-6);
+  std::printf("U(b0) = %.9f\n", r.policy_upper);
 }
 
 // Stopped at once, the search keeps the incumbent it was given and certifies a bound that is at
@@ -157,6 +160,8 @@ TEST(Bnb, RegisteredSolverReportsItsBound) {
   ASSERT_TRUE(r->stats.controller_bound.has_value());
   EXPECT_NEAR(*r->stats.controller_bound, *r->stats.lower, 1e-12);
   EXPECT_NEAR(*r->stats.lower, BruteForce(m).Best(2), 1e-7);
+  ASSERT_TRUE(r->stats.upper.has_value());  // U(b0), a bound on every policy
+  EXPECT_GE(*r->stats.upper, kTigerExact - 1e-6);
 }
 
 }  // namespace

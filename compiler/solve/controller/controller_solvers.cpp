@@ -80,13 +80,25 @@ class BnbSolver final : public Solver {
  public:
   explicit BnbSolver(SolverOptions o) : opts_(std::move(o)) {}
   diag::Expected<SolveResult> operator()(const ir::Model& m, const StopControl& stop) override {
-    auto r = controller::RunBnb(m, opts_, stop, opts_.controller.warm_start.get());
+    // The first incumbent: the graph given (pareto's best so far), else bounded policy
+    // iteration's of the same budget (a good incumbent cuts most of the search: tiger.95 with
+    // 7 nodes is not finished after 60 s from none, and is at once from BPI's).
+    std::shared_ptr<const core::PolicyGraph> warm = opts_.controller.warm_start;
+    if (!warm) {
+      SolverOptions bo = opts_;
+      bo.controller.max_nodes = opts_.controller.max_nodes.value_or(opts_.controller.bnb_max_nodes);
+      auto bpi = controller::RunBpi(m, bo, stop);
+      if (!bpi) return bpi.take_error();
+      warm = std::make_shared<const core::PolicyGraph>(std::move(bpi->deterministic));
+    }
+    auto r = controller::RunBnb(m, opts_, stop, warm.get());
     if (!r) return r.take_error();
     SolveResult out = Hand(std::move(r->graph), r->value, r->value, "bnb", static_cast<int>(std::min<int64_t>(
                                                                              r->evaluated, 2'000'000'000)),
                            stop);
     out.stats.converged = r->optimal;
     out.stats.controller_bound = r->upper;
+    out.stats.upper = r->policy_upper;
     out.stats.stochastic_value.reset();
     return out;
   }

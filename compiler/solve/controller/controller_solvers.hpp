@@ -5,7 +5,7 @@
 // controller of that size, the others near belief-grounded and random ones), and `--solver bnb`
 // (branch and bound: the optimal deterministic controller of at most --max-nodes nodes, default
 // ControllerOptions::bnb_max_nodes, or under a time limit the best found and a certified bound;
-// bnb.hpp). Their result is the
+// bnb.hpp; its first incumbent is the warm start given, else BPI's graph of the same budget). Their result is the
 // deterministic controller they found (SolveResult::graph, with its exact values), also as a
 // closed value function (successors index the same set); stats.lower is its value at the start
 // belief.
