@@ -84,8 +84,11 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
     if (p.bound_source.empty() && upper) {
       p.bound = *upper;
       p.bound_source = "sawtooth";
-    } else if (p.bound_source.empty()) {
-      if (!fib) fib = solve::point::ComputeInitialBounds(m).fib;
+    }
+    // The fast informed bound holds for every policy: it replaces a looser bound (a search cut
+    // before its upper bound was tightened).
+    if (!fib) fib = solve::point::ComputeInitialBounds(m).fib;
+    if (p.bound_source.empty() || *fib < p.bound) {
       p.bound = *fib;
       p.bound_source = "fib";
     }
@@ -111,7 +114,7 @@ diag::Expected<std::vector<ParetoPoint>> ParetoFront(const ir::Model& m, std::ve
   // 4-node graph better than budget 4's) is that budget's point too.
   for (auto& p : out)
     for (const auto& q : out)
-      if (q.nodes <= p.max_nodes && q.value > p.value) {
+      if (q.nodes <= p.max_nodes && q.value > p.value + kProvenTolerance * std::max(1.0, std::abs(p.value))) {
         p.value = q.value;
         p.nodes = q.nodes;
         p.graph = q.graph;

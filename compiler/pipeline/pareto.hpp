@@ -35,7 +35,8 @@ struct ParetoPoint {
   bool optimal = false;
   /// No deterministic controller of at most max_nodes nodes is worth more than this at b0 (=
   /// value when optimal): the search's certified bound, or, without one, an upper bound on
-  /// V*(b0): the search's sawtooth from a smaller budget, else the fast informed bound.
+  /// V*(b0): the search's sawtooth from a smaller budget, else the fast informed bound (which
+  /// also replaces either of the others where it is lower).
   double bound = 0;
   std::string bound_source;  ///< "bnb", "sawtooth" or "fib"
   /// No time limit cut this budget's BPI or NLP (the search's own limit is not a cut: it is
