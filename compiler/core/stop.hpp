@@ -12,7 +12,9 @@ class StopControl {
  public:
   using Clock = std::chrono::steady_clock;
   StopControl() : start_(Clock::now()) {}
-  explicit StopControl(std::optional<double> time_limit_seconds) : StopControl() {
+  explicit StopControl(std::optional<double> time_limit_seconds) : StopControl(Clock::now(), time_limit_seconds) {}
+  /// A limit counted from `start` (e.g. when the command started, so that loading counts too).
+  StopControl(Clock::time_point start, std::optional<double> time_limit_seconds) : start_(start) {
     if (time_limit_seconds) deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
                                             std::chrono::duration<double>(*time_limit_seconds));
   }

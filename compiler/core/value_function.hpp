@@ -72,6 +72,10 @@ struct SolveStats {
   /// action) ran on each kernel.
   std::string transition_kernel, fib_kernel;
   int64_t flat_belief_updates = 0, factored_belief_updates = 0;
+  /// Point-based solvers under PointOptions::max_memory: backups whose vector was not added for
+  /// lack of memory, and whether the run ended because the process reached the limit.
+  int64_t memory_refused_vectors = 0;
+  bool memory_stopped = false;
 };
 
 struct SolveResult {

@@ -130,6 +130,8 @@ int Run(CompileCommand& c) {
     from_file = std::move(*p);
     o.policy = &*from_file;
   }
+  o.max_memory = c.model.load.max_memory;
+  o.started = CommandStart();  // --time-limit counts the loading too
   core::StopControl::InstallSignalHandler();
   auto result = pipeline::Run(*model, o);
   if (!result) return ReportError(result.error());

@@ -183,6 +183,8 @@ int Run(SolveCommand& c) {
   o.merge_within_gap = c.solver.MergeWithinGap();
   o.dumps = DumpsOf(c.model);
   o.writes_solver_files = !c.output_prefix.empty();
+  o.max_memory = c.model.load.max_memory;
+  o.started = CommandStart();  // --time-limit counts the loading too
   core::StopControl::InstallSignalHandler();
   auto result = pipeline::Run(m, o);
   if (!result) return ReportError(result.error());

@@ -7,6 +7,12 @@
 
 namespace ipomdpc::driver {
 
+namespace {
+const core::StopControl::Clock::time_point kCommandStart = core::StopControl::Clock::now();
+}  // namespace
+
+core::StopControl::Clock::time_point CommandStart() { return kCommandStart; }
+
 void AddModelFlags(CLI::App* cmd, ModelFlags& flags, const std::string& positional, bool policy_dump) {
   cmd->add_option(positional, flags.path, "Model file (.pomdp/.POMDP, .pomdpx or .ipomdp)")->required();
   pipeline::LoadOptions& opts = flags.load;

@@ -19,6 +19,7 @@
 
 #include "diag/diagnostic.hpp"
 #include "ir/model.hpp"
+#include "core/stop.hpp"
 #include "pipeline/load.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -46,6 +47,9 @@ void AddReportFlags(CLI::App* cmd, ReportFlags& flags);
 
 /// The dump hook of --dump: each stage's text to stdout.
 pipeline::Dumps DumpsOf(const ModelFlags& flags);
+
+/// When the command started (static initialisation, before main): --time-limit counts from here.
+core::StopControl::Clock::time_point CommandStart();
 
 /// Loads the model (pipeline::LoadModel) with the diagnostics printed to stderr. Returns nullopt
 /// when the command ends here: on an error (`*exit_code` = kExitBadModel) or when --dump asked

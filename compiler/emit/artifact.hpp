@@ -43,7 +43,8 @@ struct Artifact {
   /// Set when certified_value is a finite-horizon value (over this many steps), not discounted.
   std::optional<int> certified_horizon;
   /// When the exact evaluation was cut by the time limit: [lower, upper] on the graph's value at
-  /// b0 (policy::Certified::value_bounds), certified_value unset. JSON only.
+  /// b0 (policy::Certified::value_bounds), certified_value unset: the JSON keeps both ends, a header
+  /// labels the lower one a certified lower bound (kCertifiedLowerBound).
   std::optional<std::pair<double, double>> certified_value_bounds;
   /// The run ended on its own (pipeline::Result::complete); else `cut_by` says what stopped it
   /// ("the time limit", "an interrupt"). Every output records it.

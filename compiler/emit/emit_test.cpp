@@ -159,6 +159,32 @@ TEST(HeaderEmitter, CppHasTheContract) {
   EXPECT_EQ(*EmitCpp(f.artifact()), s);
 }
 
+// An evaluation cut by the time limit: its interval's lower end is stated as a certified lower
+// bound, never as the exact value.
+TEST(HeaderEmitter, CutEvaluationGivesALabelledLowerBound) {
+  Fixture f;
+  Artifact a = f.artifact();
+  a.certified_value.reset();
+  a.certified_value_bounds = std::make_pair(19.0, 19.5);
+  a.complete = false;
+  a.cut_by = "the time limit";
+  auto cpp = EmitCpp(a);
+  ASSERT_TRUE(cpp.ok()) << cpp.error().message;
+  EXPECT_NE(cpp->find("//   certified value: at least 19 (CERTIFIED LOWER BOUND, not exact: the iterative evaluation of "
+                      "this graph was cut by the time limit; its value at the start belief lies in [19, 19.5])"),
+            std::string::npos)
+      << *cpp;
+  EXPECT_NE(cpp->find("inline constexpr double kCertifiedLowerBound = 19;"), std::string::npos);
+  EXPECT_EQ(cpp->find("kCertifiedValue"), std::string::npos);
+  auto c = EmitC(a);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_NE(c->find("_CERTIFIED_LOWER_BOUND 19 "), std::string::npos) << *c;
+  EXPECT_EQ(c->find("_CERTIFIED_VALUE "), std::string::npos);
+  auto json = EmitJson(a);
+  ASSERT_TRUE(json.ok());
+  EXPECT_NE(json->find("\"certified_value_bounds\""), std::string::npos);
+}
+
 TEST(HeaderEmitter, HashCoversOptions) {
   Fixture f;
   Artifact a = f.artifact(), b = f.artifact();

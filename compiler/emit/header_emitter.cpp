@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <utility>
 
 #include "emit/names.hpp"
 #include "emit/table_layout.hpp"
@@ -79,8 +81,16 @@ std::string Header(const Context& c, const Artifact& a) {
   s += fmt::format("//   run:             {}\n",
                    a.complete ? "complete (the solver ended on its own)"
                               : "PARTIAL: stopped by " + a.cut_by + " (the best policy found so far)");
-  s += fmt::format("//   certified value: {} (exact evaluation of this graph at the start belief)\n",
-                   value ? ir::FormatDouble(*value) : std::string("not evaluated"));
+  if (value || !a.certified_value_bounds) {
+    s += fmt::format("//   certified value: {} (exact evaluation of this graph at the start belief)\n",
+                     value ? ir::FormatDouble(*value) : std::string("not evaluated"));
+  } else {  // the exact evaluation was cut: the certificate is its rigorous interval
+    s += fmt::format("//   certified value: at least {} (CERTIFIED LOWER BOUND, not exact: the iterative evaluation of "
+                     "this graph was cut by {}; its value at the start belief lies in [{}, {}])\n",
+                     ir::FormatDouble(a.certified_value_bounds->first),
+                     a.cut_by.empty() ? std::string("the time limit") : a.cut_by,
+                     ir::FormatDouble(a.certified_value_bounds->first), ir::FormatDouble(a.certified_value_bounds->second));
+  }
   s += fmt::format("//   tables:          successor {} x {} entries of {} bits ({}), {} bytes; action {} entries of {} bits{}, {} bytes\n",
                    c.g.num_nodes(), c.m.num_observations(), t.next.bits, t.next_layout(), t.next.bytes(),
                    c.g.num_nodes(), t.action.bits, t.action.packed ? " (packed)" : "", t.action.bytes());
@@ -196,7 +206,8 @@ std::string TableBlock(const Context& c) {
   return s;
 }
 
-std::string Constants(const Context& c, const std::optional<double>& value, bool complete) {
+std::string Constants(const Context& c, const std::optional<double>& value,
+                      const std::optional<std::pair<double, double>>& bounds, bool complete) {
   const auto& t = c.tables;
   std::string s;
   std::string u32 = c.cpp ? "std::uint32_t" : "uint32_t";
@@ -207,6 +218,10 @@ std::string Constants(const Context& c, const std::optional<double>& value, bool
     s += fmt::format("inline constexpr const char kSolver[] = \"{}\";\n", c.o.solver);
     s += fmt::format("inline constexpr bool kRunComplete = {};  // false: the run was cut short\n", complete);
     if (value) s += fmt::format("inline constexpr double kCertifiedValue = {};  // exact value of this graph at b0\n", ir::FormatDouble(*value));
+    if (!value && bounds)
+      s += fmt::format("inline constexpr double kCertifiedLowerBound = {};  // a certified lower bound on this graph's "
+                       "value at b0 (its exact evaluation was cut; at most {})\n",
+                       ir::FormatDouble(bounds->first), ir::FormatDouble(bounds->second));
     s += fmt::format("inline constexpr {} kNumNodes = {};\n", u32, c.g.num_nodes());
     s += fmt::format("inline constexpr {} kNumActions = {};\n", u32, c.m.num_actions());
     s += fmt::format("inline constexpr {} kNumObservations = {};\n", u32, c.m.num_observations());
@@ -220,6 +235,10 @@ std::string Constants(const Context& c, const std::optional<double>& value, bool
     s += fmt::format("#define {}_SOLVER \"{}\"\n", P, c.o.solver);
     s += fmt::format("#define {}_RUN_COMPLETE {} /* 0: the run was cut short */\n", P, complete ? 1 : 0);
     if (value) s += fmt::format("#define {}_CERTIFIED_VALUE {} /* exact value of this graph at b0 */\n", P, ir::FormatDouble(*value));
+    if (!value && bounds)
+      s += fmt::format("#define {}_CERTIFIED_LOWER_BOUND {} /* a certified lower bound on this graph's value at b0 (its "
+                       "exact evaluation was cut; at most {}) */\n",
+                       P, ir::FormatDouble(bounds->first), ir::FormatDouble(bounds->second));
     s += fmt::format("#define {}_NUM_NODES {}u\n", P, c.g.num_nodes());
     s += fmt::format("#define {}_NUM_ACTIONS {}u\n", P, c.m.num_actions());
     s += fmt::format("#define {}_NUM_OBSERVATIONS {}u\n", P, c.m.num_observations());
@@ -460,7 +479,7 @@ diag::Expected<std::string> Emit(const Artifact& a, bool cpp) {
     s += Enum(c, "Action", "", "", c.action_ids, m.actions);
     s += Enum(c, "Observation", "", "", c.observation_ids, m.observations);
     s += ObservationEncoding(c);
-    s += "\n" + Constants(c, a.certified_value, a.complete);
+    s += "\n" + Constants(c, a.certified_value, a.certified_value_bounds, a.complete);
     s += TableBlock(c);
     s += SizeAsserts(c);
     s += CppPolicyTraits(c);
@@ -475,7 +494,7 @@ diag::Expected<std::string> Emit(const Artifact& a, bool cpp) {
     s += Enum(c, "", "action_t", "ACTION", c.action_ids, m.actions);
     s += Enum(c, "", "observation_t", "OBSERVATION", c.observation_ids, m.observations);
     s += ObservationEncoding(c);
-    s += "\n" + Constants(c, a.certified_value, a.complete);
+    s += "\n" + Constants(c, a.certified_value, a.certified_value_bounds, a.complete);
     s += TableBlock(c);
     s += SizeAsserts(c);
     s += CFunctions(c);

@@ -12,6 +12,7 @@
 #include "policy/dump.hpp"
 #include "policy/extract.hpp"
 #include "policy/minimize.hpp"
+#include "sema/size_limit.hpp"
 #include "solve/point/improve.hpp"
 #include "solve/solver.hpp"
 
@@ -75,7 +76,11 @@ double PostSolveReserve(double time_limit) {
 double FinishSecondsEstimate(const ir::Model& m, int64_t vectors, bool writes_vectors) {
   // The export of each vector and the plans' graph (policy::PlansSeconds), and written vectors
   // (text); docs/point-solvers.md, "Time limits".
-  double t = 0.05 + policy::PlansSeconds(m, vectors);
+  // The plans' graph and as much again for the belief method's graph before it (its best
+  // vectors, backup residual and evaluation), minimization and certification: on
+  // search_and_safety after a 120-s solve (about 4,200 vectors, load 6) the plans' graph took
+  // 18.7 s, all the rest 8.3 s.
+  double t = 0.05 + 1.6 * policy::PlansSeconds(m, vectors);
   if (writes_vectors) t += 3e-7 * static_cast<double>(vectors) * m.num_states();
   return t;
 }
@@ -225,11 +230,13 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
   // unbounded: evaluation of large graphs) finish within it.
   solve::SolverOptions so = o.solver;
   so.solver = out.solver;
-  const core::StopControl budget(o.budget ? std::nullopt : so.time_limit);
+  const core::StopControl budget = o.started ? core::StopControl(*o.started, o.budget ? std::nullopt : so.time_limit)
+                                             : core::StopControl(o.budget ? std::nullopt : so.time_limit);
   if (o.policy) {
     out.solved.stats.solver = out.solver;
     if (!o.policy->is_graph) out.solved.value_function = o.policy->vectors;
   } else {
+    if (!so.point.max_memory) so.point.max_memory = o.max_memory ? o.max_memory : sema::DefaultMaxMemory();
     if (!so.point.finish_seconds)
       so.point.finish_seconds = [&m, w = o.writes_solver_files](int64_t vectors) {
         return FinishSecondsEstimate(m, vectors, w);
@@ -237,12 +244,19 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
     auto solver = solve::MakeSolver(so);
     if (!solver) return solver.take_error();
     std::optional<double> solver_limit = so.time_limit;
-    if (solver_limit) solver_limit = std::max(0.0, *solver_limit - PostSolveReserve(*solver_limit));
+    if (solver_limit)  // what the loading left of the limit, less the stages after the solver's share
+      solver_limit = std::max(0.0, std::min(*solver_limit, budget.Remaining()) - PostSolveReserve(*solver_limit));
     const core::StopControl own_stop(solver_limit);
     auto solved = (**solver)(m, o.budget ? *o.budget : own_stop);
     if (!solved) return solved.take_error();
     out.solved = std::move(*solved);
     const core::SolveStats& st = out.solved.stats;
+    if (st.memory_refused_vectors > 0 || st.memory_stopped)
+      out.notes += fmt::format(
+          "ipomdpc: note: {} kept within --max-memory {} MiB: {} backups' vectors not added{} ({} vectors at the end)\n",
+          out.solver, so.point.max_memory >> 20, st.memory_refused_vectors,
+          st.memory_stopped ? "; stopped when the process reached 97% of it" : "",
+          out.solved.value_function.vectors.size());
     if ((st.interrupted || st.timed_out) && solve::FamilyOf(out.solver) == solve::SolverFamily::kExact &&
         out.solver != "mdp")  // its |A| vectors do not grow
       out.notes += fmt::format(
@@ -271,7 +285,7 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
     certified = CertifyFileVectors(m, o.policy->vectors, co);
   else
     certified = policy::Certify(m, out.solved, co);
-  if (!certified) return certified.take_error();
+ if (!certified) return certified.take_error();
   out.certified_horizon = co.eval.horizon;
   if (co.merge_tolerance && !o.merge_tolerance) {  // merged within the solver's gap: say so
     const std::string given = "ipomdpc: note: --merge-tolerance " + ir::FormatDouble(*co.merge_tolerance) + ": ";

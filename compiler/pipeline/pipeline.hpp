@@ -72,6 +72,12 @@ struct Options {
   /// BPI and NLP runs) instead of solver.time_limit; certification then runs to its end, so a
   /// value is always exact. Unset: solver.time_limit bounds the whole run (PostSolveReserve).
   const core::StopControl* budget = nullptr;
+  /// When the command started (the driver's, before loading the model): solver.time_limit then
+  /// counts from it, so that the whole command keeps it. Unset: from the call of Run.
+  std::optional<core::StopControl::Clock::time_point> started;
+  /// --max-memory in bytes: the point-based solvers keep the process within it
+  /// (PointOptions::max_memory, when that is not set). 0: 80% of RAM (sema::DefaultMaxMemory).
+  uint64_t max_memory = 0;
   /// The caller writes the solver's own files after the run (solve -o): the point solvers'
   /// finish_seconds counts writing their vectors.
   bool writes_solver_files = false;

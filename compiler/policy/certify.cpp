@@ -20,13 +20,32 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
 
   core::PolicyGraph exact = Minimize(*extracted);
   out.minimized_nodes = exact.num_nodes();
-  if (!opts.merge_tolerance) {
-    out.graph = std::move(exact);
-  } else {
+  const int64_t exact_dim = static_cast<int64_t>(exact.num_nodes()) * m.num_states();
+  bool merged = opts.merge_tolerance.has_value();
+  if (merged) {
     MinimizeOptions mo;
     mo.merge_tolerance = *opts.merge_tolerance;
-    out.graph = Minimize(*extracted, mo);
-    auto before = core::Evaluate(m, exact, opts.eval);
+    core::PolicyGraph g = Minimize(*extracted, mo);
+    // A large graph whose value the extraction already has (iterative evaluations: minutes on
+    // search_and_safety's 10,297-node graph) is kept whole when merging saves under 1% of it.
+    if (out.extract.evaluated && exact_dim > core::kDirectMaxDimUnbudgeted &&
+        static_cast<double>(g.num_nodes()) > 0.99 * exact.num_nodes()) {
+      merged = false;
+      if (g.num_nodes() < exact.num_nodes())  // nothing to say when merging saved nothing
+        out.notes += "ipomdpc: note: not merged: merging within the tolerance " + ir::FormatDouble(*opts.merge_tolerance) +
+                   " would save " + std::to_string(exact.num_nodes() - g.num_nodes()) + " of " +
+                   std::to_string(exact.num_nodes()) + " nodes (under 1%), and the whole graph's value is known\n";
+    } else {
+      out.graph = std::move(g);
+    }
+  }
+  if (!merged) {
+    out.graph = std::move(exact);
+  } else {
+    // A large graph's value is the extraction's (exact minimization keeps it), not evaluated again.
+    const bool known = out.extract.evaluated && exact_dim > core::kDirectMaxDimUnbudgeted;
+    auto before = known ? diag::Expected<core::Evaluation>(core::Evaluation{}) : core::Evaluate(m, exact, opts.eval);
+    if (before && known) before->value_at_start = out.extract.certified_value;
     if (before) {
       out.value_before_merge = before->value_at_start;
     } else {
@@ -39,7 +58,7 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
   eo.bound_when_cut = true;
   const int64_t dim = static_cast<int64_t>(out.graph.num_nodes()) * m.num_states();
   diag::Expected<core::Evaluation> ev = diag::Error("not evaluated");
-  if (!opts.merge_tolerance && out.extract.evaluated && dim > core::kDirectMaxDimUnbudgeted) {
+  if (!merged && out.extract.evaluated && dim > core::kDirectMaxDimUnbudgeted) {
     // A large graph: minimization kept the extracted graph's exact value (an equivalent graph),
     // so its evaluation, iterative and certified, is not repeated.
     core::Evaluation same;
@@ -58,7 +77,7 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
                  (core::StopControl::Interrupted() ? "an interrupt" : "the time limit") +
                  "; no certified value, but its value at the start belief lies in [" + sense(cost ? hi : lo) +
                  ", " + sense(cost ? lo : hi) + "]\n";
-  } else if (!ev && !opts.merge_tolerance && out.extract.value_bounds) {
+  } else if (!ev && !merged && out.extract.value_bounds) {
     // The extraction's cut evaluation bounds the same value: exact minimization keeps it.
     out.value_bounds = out.extract.value_bounds;
     const bool cost = m.values == ir::Values::kCost;
@@ -71,7 +90,7 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
     out.certified_value = ev->value_at_start;
     // Unmerged, the values are already exact (extraction's, of an equivalent graph): kept as they
     // are, so the emitted bytes do not depend on a second LU's rounding.
-    if (opts.merge_tolerance) SetExactValues(out.graph, *ev);
+    if (merged) SetExactValues(out.graph, *ev);
   } else {
     out.notes += "ipomdpc: warning: the policy graph could not be evaluated exactly (" + ev.error().message +
                  "); no certified value\n";

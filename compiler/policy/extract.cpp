@@ -83,6 +83,9 @@ PolicyGraph FromSuccessors(const ir::Model& m, const core::ValueFunction& vf, in
   return RemoveUnreachable(g);
 }
 
+// Largest transposed copy of the vectors ByBeliefs makes for its best-vector search.
+constexpr double kTransposedBytes = 512.0 * 1024 * 1024;
+
 // The belief method: a node per vector reached; successors are the vectors best at the updated
 // beliefs, from the belief at which the node was first reached (breadth-first from b0).
 PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int start_vec) {
@@ -103,13 +106,42 @@ PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int sta
   g.start = 0;
   ir::ChosenBeliefUpdater updater(m);  // as the point-based solvers: the same successor beliefs
   std::vector<ir::Successor> succ;
+  // The vectors transposed (row s: every vector's value at s), so that the best vector at a
+  // sparse belief is a few contiguous passes instead of a gather per vector (search_and_safety,
+  // 2,500 vectors: 5.2 s -> well under one); the same sums in the same order as BestAt, so the
+  // same choices. Only while the copy is small next to the vectors' own memory.
+  const size_t S = static_cast<size_t>(m.num_states());
+  std::vector<double> rows;
+  if (static_cast<double>(K) * S * sizeof(double) <= kTransposedBytes) {
+    rows.resize(S * static_cast<size_t>(K));
+    for (int j = 0; j < K; ++j)
+      for (size_t s = 0; s < S; ++s) rows[s * K + j] = vs[j].values[static_cast<Eigen::Index>(s)];
+  }
+  std::vector<double> out;
+  auto best_at = [&](const ir::SparseBelief& b) {
+    if (rows.empty()) return vf.BestAt(b);
+    out.assign(static_cast<size_t>(K), 0.0);
+    for (size_t k = 0; k < b.idx.size(); ++k) {
+      const double w = b.val[k];
+      const double* row = rows.data() + static_cast<size_t>(b.idx[k]) * K;
+      for (int j = 0; j < K; ++j) out[j] += w * row[j];
+    }
+    int best = -1;
+    double best_v = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < K; ++j)
+      if (out[j] > best_v) {
+        best_v = out[j];
+        best = j;
+      }
+    return best;
+  };
   while (!queue.empty()) {
     auto [node, b] = std::move(queue.front());
     queue.pop_front();
     const int a = g.action[node];
     updater.Successors(b, a, &succ);
     for (auto& s : succ) {
-      const int j = vf.BestAt(s.b);
+      const int j = best_at(s.b);
       if (node_of[j] < 0) add(j, std::move(s.b));
       g.next[static_cast<size_t>(node) * Z + s.z] = node_of[j];
     }
@@ -141,7 +173,7 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   EvaluateOptions eo = eval;
   eo.bound_when_cut = true;
   if (!visits.index.empty()) eo.visits = &visits;
-  auto ev = core::Evaluate(m, g, eo);
+ auto ev = core::Evaluate(m, g, eo);
   if (residual_from_evaluation) {
     rep.backup_residual = ev && ev->guess_residual >= 0 ? ev->guess_residual : 0;
     rep.closed = rep.backup_residual <= tol;
@@ -220,13 +252,15 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const PolicyGraph& graph
 }
 
 double PlansSeconds(const ir::Model& m, int64_t vectors) {
-  // About a tenth of vectors x states pairs visited, each a T row times O rows, three passes;
-  // and the export of each vector (values, witness, successors).
+  // About four tenths of vectors x states pairs visited, each a T row times O rows, three
+  // passes; and the export of each vector (values, witness, successors). (search_and_safety,
+  // about 4,200 vectors: the plans' graph took 18.7 s after a 120-s solve at load 6, a slowdown
+  // of about 2; the first estimate, a tenth, was four times short.)
   const double S = m.num_states(), Z = m.num_observations(), A = std::max(1, m.num_actions());
   const double row = (static_cast<double>(m.TransitionNonzeros()) / (A * S)) *
                      (static_cast<double>(m.ObservationNonzeros()) / (A * S));
   const double k = static_cast<double>(vectors);
-  return 0.1 * k * S * row * 3 * 1.5e-9 + 2e-9 * k * (S + Z);
+  return 0.4 * k * S * row * 3 * 1.5e-9 + 2e-9 * k * (S + Z);
 }
 
 diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf, ExtractReport* report,
@@ -263,7 +297,7 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   }
   // The vectors best at the beliefs the graph reaches: often worth more than the vectors say
   // (each node looks one step ahead at the final set), but not always.
-  PolicyGraph g = ByBeliefs(m, vf, start_vec);
+ PolicyGraph g = ByBeliefs(m, vf, start_vec);
   Finish(m, g, Visits{}, 0, eval, rep);
   if (!use_successors || (rep.evaluated && !rep.lost_value) || core::StopControl::Interrupted()) return g;
   if (eval.stop && eval.stop->HasDeadline() && eval.stop->Remaining() < PlansSeconds(m, K)) {
@@ -284,7 +318,7 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   const int before = p.num_nodes();
   p = core::PruneUnvisited(m, p, core::VisitedPairs(m, p, kMaxVisitedPairs), &visits);
   plans.unvisited_nodes = before - p.num_nodes();
-  Finish(m, p, visits, missing, eval, plans);
+ Finish(m, p, visits, missing, eval, plans);
   // The plans' graph is larger (every vector it names): kept when it is worth clearly more, by
   // over a thousandth of the value (4x3.95 with sarsop: 1.88988 with 3,086 nodes against
   // 1.88960 with 53; search_and_safety after 10 s: 34.89 against 31.9).

@@ -1,6 +1,7 @@
 #include "policy/minimize.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 
 namespace ipomdpc::policy {
@@ -138,6 +139,16 @@ std::vector<int> CoarsestPartition(const core::PolicyGraph& g) {
   return block;
 }
 
+// max_s |a(s) - b(s)| <= tol, stopping at the first entry past it (no temporary: on
+// search_and_safety's 10,297-node graph the difference vectors took 48 s).
+bool WithinTolerance(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol) {
+  const double* pa = a.data();
+  const double* pb = b.data();
+  for (Eigen::Index i = 0, n = a.size(); i < n; ++i)
+    if (!(std::abs(pa[i] - pb[i]) <= tol)) return false;
+  return true;
+}
+
 }  // namespace
 
 core::PolicyGraph RemoveUnreachable(const core::PolicyGraph& g) { return CanonicalReachable(g); }
@@ -154,7 +165,7 @@ core::PolicyGraph Minimize(const core::PolicyGraph& g0, const MinimizeOptions& o
       for (size_t c = 0; c < rep.size(); ++c) {
         const int r = rep[c];
         if (g.action[r] == g.action[v] && g.values[r].size() == g.values[v].size() &&
-            (g.values[r] - g.values[v]).lpNorm<Eigen::Infinity>() <= tol) {
+            WithinTolerance(g.values[r], g.values[v], tol)) {
           cls[v] = static_cast<int>(c);
           break;
         }

@@ -43,6 +43,13 @@ struct PointOptions {
   /// with factors run (ir/dbn_choice.hpp; docs/point-solvers.md, "Factored models"). The
   /// results agree to rounding.
   std::string kernels = "auto";
+  /// Bytes the whole process may hold (--max-memory; 0: no limit). HSVI2 and SARSOP keep their
+  /// vectors within it: a vector is added only while the process's resident memory (read each
+  /// trial), the vector set's growth and the copies the stages after the solver make of the
+  /// vectors fit; when full, SARSOP prunes, and both keep backing up without adding (the upper
+  /// bound keeps improving); resident memory past 97% ends the run. Does not change results
+  /// away from the limit.
+  uint64_t max_memory = 0;
 };
 
 /// Bounded policy iteration's schedule (solve/controller/bpi.hpp). Tolerances are relative to

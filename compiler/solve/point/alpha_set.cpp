@@ -72,11 +72,34 @@ bool AlphaSet::Add(Alpha a) {
   return true;
 }
 
+double AlphaSet::Bytes() const {
+  double b = static_cast<double>(capacity_) * num_states_ * sizeof(double);
+  auto one = [](const Alpha& a) {
+    return static_cast<double>(a.v.size()) * sizeof(double) + 12.0 * a.witness.idx.size() +
+           16.0 * a.next.size() + sizeof(Alpha);
+  };
+  for (const auto& a : alphas_) b += one(a);
+  for (const auto& a : archive_) b += one(a);
+  return b;
+}
+
+double AlphaSet::BytesOfAdd() const {
+  const double vec = static_cast<double>(num_states_) * sizeof(double);
+  double b = vec + sizeof(Alpha) + 1024;
+  const size_t k = alphas_.size() + 1;
+  if (k > capacity_) b += static_cast<double>(k + k / 4 + 16 - capacity_) * vec;
+  return b;
+}
+
 void AlphaSet::RebuildRows() {
   // Room for a quarter more (the copy is |S| x capacity doubles: on RockSample[7,8], 12,545
   // states, doubling made the vectors cost three times their size); shrunk after a large prune.
   const size_t k = alphas_.size();
   if (k > capacity_ || 2 * k + 32 < capacity_) capacity_ = k + k / 4 + 16;
+  // Freed first: the copy is rebuilt from the vectors, and assign would hold the old and the
+  // new copy at once (10^5 states, 1,500 vectors: 1.5 GB more at the peak).
+  rows_.clear();
+  rows_.shrink_to_fit();
   rows_.assign(static_cast<size_t>(num_states_) * capacity_, 0.0);
   for (size_t j = 0; j < alphas_.size(); ++j) {
     const double* v = alphas_[j].v.data();
@@ -313,7 +336,9 @@ ValueFunction AlphaSet::Export(int num_states, int num_observations) const {
     AlphaVector v;
     v.values = a.v;
     v.action = a.action;
-    v.witness = a.witness.Dense(num_states);
+    // Dense witnesses (read by no stage after the solvers) only for small models: for large ones
+    // they would double the export's memory.
+    if (num_states <= kDenseWitnessStates) v.witness = a.witness.Dense(num_states);
     v.successor.assign(num_observations, position(a.fallback, static_cast<int>(i)));
     for (const auto& [z, id] : a.next) v.successor[z] = position(id, static_cast<int>(i));
     for (int j : v.successor)

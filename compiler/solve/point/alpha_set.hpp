@@ -15,6 +15,9 @@
 
 namespace ipomdpc::solve::point {
 
+/// Models up to this many states get dense witnesses in AlphaSet::Export.
+inline constexpr int kDenseWitnessStates = 4096;
+
 /// The successor id meaning "this vector itself" (the blind vectors' self-loops).
 inline constexpr int64_t kSelf = -2;
 
@@ -85,6 +88,17 @@ class AlphaSet {
   /// plans form a policy graph whose value is at least that vector (each vector is the backup
   /// of the vectors its plan names, and the blind vectors are their self-loops' exact values).
   ValueFunction Export(int num_states, int num_observations) const;
+
+  /// Bytes of the stored and archived vectors and the transposed copy (approximate: the
+  /// vectors' values, witnesses and plans).
+  double Bytes() const;
+  /// Bytes Bytes() would grow by if one more vector were added (the transposed copy's growth
+  /// included when it must be rebuilt larger).
+  double BytesOfAdd() const;
+  /// Vectors an Export would write at most (stored and archived).
+  size_t stored_and_archived() const { return alphas_.size() + archive_.size(); }
+  /// Drops archived vectors no stored vector's plan reaches.
+  void Collect() { CollectArchive(); }
 
   /// Position of the vector with this id, or -1 when it was removed.
   int PositionOf(int64_t id) const;

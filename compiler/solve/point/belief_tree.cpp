@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "solve/point/bounds.hpp"
@@ -26,7 +29,7 @@ SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const St
       precision_(opts.point.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),
       progress_(opts.progress),
-      observer_(opts.point.observer), finish_(opts.point.finish_seconds) {
+      observer_(opts.point.observer), finish_(opts.point.finish_seconds), max_memory_(opts.point.max_memory) {
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   lower_.SetWorkers(pm_.workers());
   upper_.SetWorkers(pm_.workers());
@@ -75,6 +78,7 @@ SolveResult SearchState::RunTrials(const std::string& solver, const PointOptions
       break;
     }
     if (OutOfTime()) break;
+    if (max_memory_ && !MeasureMemory()) break;
     trial(TrialEpsilon(gap, o, trials));
     ++trials;
     ReportProgress(solver);
@@ -141,7 +145,14 @@ void SearchState::Backup(int n, int descended) {
       refs[a].push_back({e.z, e.p, &nodes_[e.child].b, &nodes_[e.child].lcache});
   BackupResult r = lower_.Backup(pm_, nodes_[n].b, refs, &nodes_[n].lcache);
   double cur = Lower(n);
-  if (r.value > cur + 1e-12 * (1 + std::abs(cur))) lower_.Add(std::move(r.alpha));
+  if (r.value > cur + 1e-12 * (1 + std::abs(cur))) {
+    if (VectorFits()) {
+      lower_.Add(std::move(r.alpha));
+    } else {  // stop growing: the backup's Q values are kept, the vector is not
+      memory_full_ = true;
+      ++refused_;
+    }
+  }
   peak_vectors = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
   nodes_[n].q_lower = r.q;
   // Upper bound.
@@ -170,11 +181,52 @@ void SearchState::ReportProgress(const std::string& solver, bool force) {
                    true);
 }
 
+namespace {
+// Resident bytes of this process (/proc/self/statm; 0 when unknown).
+double ResidentBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long size = 0, resident = 0;
+  const int got = std::fscanf(f, "%lu %lu", &size, &resident);
+  std::fclose(f);
+  if (got != 2) return 0;
+  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+}
+}  // namespace
+
+bool SearchState::MeasureMemory() {
+  // Every 16th trial, or every trial once the vectors' estimate is past half the limit.
+  const double limit = static_cast<double>(max_memory_);
+  if (measure_countdown_-- > 0 && other_bytes_ + 4 * lower_.Bytes() < 0.5 * limit) return true;
+  measure_countdown_ = 15;
+  const double rss = ResidentBytes();
+  if (rss <= 0) return true;
+  other_bytes_ = std::max(0.0, rss - lower_.Bytes());
+  if (rss <= 0.97 * limit) return true;
+  memory_stopped_ = true;
+  return false;
+}
+
+bool SearchState::VectorFits() const {
+  if (!max_memory_) return true;
+  // At the solver's end the vectors are exported (one more copy of each, while the set and the
+  // tree are still there); the stages after it hold about three copies of the exported vectors,
+  // but only once the set (two copies with the transposed one) and the tree are gone: room for
+  // the set's growth and one more copy of every vector, within 95% of the limit. (Three more
+  // copies, the first version, stopped the 10^5-state member at 147 vectors and 2.9 GB.)
+  const double vec = static_cast<double>(pm_.num_states()) * sizeof(double);
+  const double k = static_cast<double>(lower_.stored_and_archived() + 1);
+  const double need = other_bytes_ + lower_.Bytes() + lower_.BytesOfAdd() + k * vec;
+  return need <= 0.95 * static_cast<double>(max_memory_);
+}
+
 SolveResult SearchState::Finish(const std::string& solver, int iterations, bool converged) {
   SolveResult res = FinishRun(lower_.Export(pm_.num_states(), pm_.num_observations()), solver, iterations, converged,
                    Lower(root()), Upper(root()), std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())),
                    stop_, finish_, [&] { ReportProgress(solver, true); });
   pm_.ReportKernels(&res.stats);
+  res.stats.memory_refused_vectors = refused_;
+  res.stats.memory_stopped = memory_stopped_;
   return res;
 }
 

@@ -80,14 +80,22 @@ class SearchState {
   const StopControl& stop() const { return stop_; }
   /// Stop now: the limit or Ctrl-C, or too little time left for the stages after the solver to
   /// handle the vectors found so far (PointOptions::finish_seconds).
-  bool OutOfTime() { return finish_.OutOfTime(stop_, lower_.size()); }
+  bool OutOfTime() { return finish_.OutOfTime(stop_, lower_.size(), TreeTeardownSeconds(nodes_.size())); }
   double precision() const { return precision_; }
+  /// Under PointOptions::max_memory: a backup's vector was refused for lack of memory since the
+  /// last ClearMemoryFull (SARSOP then prunes).
+  bool memory_full() const { return memory_full_; }
+  void ClearMemoryFull() { memory_full_ = false; }
   int64_t backups = 0;
   int64_t peak_vectors = 0;
 
  private:
   /// r(n, a) + gamma sum_z p(z) bound(child z), expanding n.
   double Q(int n, int a, double (SearchState::*bound)(int));
+  /// Reads the resident memory; false when it is past 97% of max_memory_ (the run ends).
+  bool MeasureMemory();
+  /// Whether one more vector fits in max_memory_ (with the copies after the solver).
+  bool VectorFits() const;
   int NodeFor(SparseBelief b, int depth);
 
   const ir::Model& m_;
@@ -104,6 +112,12 @@ class SearchState {
   double last_report_ = -1;
   std::function<void(double, double, double)> observer_;
   FinishReserve finish_;
+  uint64_t max_memory_ = 0;
+  double other_bytes_ = 0;  ///< resident bytes besides the vector set, as of the last measurement
+  bool memory_full_ = false;
+  bool memory_stopped_ = false;
+  int64_t refused_ = 0;
+  int measure_countdown_ = 0;
 };
 
 /// Fills `lower` with the blind-policy vectors and returns the sawtooth over FIB.

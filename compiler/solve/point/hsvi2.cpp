@@ -25,7 +25,9 @@ class Hsvi2Search {
       }
     }
     if (best_child >= 0) Explore(best_child, t + 1, next_eps);
-    st_.Backup(n, best_a);
+    // Out of time, the path's backups are left undone (a deep trial's unwinding took 5 s past
+    // the solver's limit on Hallway2 at load 9); the bounds stay valid.
+    if (!st_.OutOfTime()) st_.Backup(n, best_a);
   }
 
   static constexpr int kMaxDepth = 2000;

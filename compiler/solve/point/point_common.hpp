@@ -35,17 +35,28 @@ double TrialEpsilon(double gap, const PointOptions& o, int trial);
 /// The solvers' stopping test under a time limit: at the limit or Ctrl-C, or when less time is
 /// left than the stages after the solver need for the vectors found so far
 /// (PointOptions::finish_seconds; the stats then say timed_out).
+///
+/// The estimates are seconds of an unloaded core; they are scaled by the slowdown this thread
+/// has seen since the first call (wall-clock over its CPU time, 1 to 8, and a quarter more: on a loaded machine the
+/// stages after the solver get as little of a core as the solver did). `extra_seconds`: the
+/// solver's own teardown (the belief tree's nodes), which also comes before the deadline.
 class FinishReserve {
  public:
   explicit FinishReserve(std::function<double(int64_t)> seconds) : seconds_(std::move(seconds)) {}
-  bool OutOfTime(const StopControl& stop, size_t vectors);
+  bool OutOfTime(const StopControl& stop, size_t vectors, double extra_seconds = 0);
   /// OutOfTime stopped the solver for the reserve (before the limit itself).
   bool hit() const { return hit_; }
 
  private:
+  double Slowdown();
   std::function<double(int64_t)> seconds_;
   bool hit_ = false;
+  double wall0_ = -1, cpu0_ = 0, slowdown_ = 1, measured_at_ = 0;
 };
+
+/// Seconds (unloaded) to free a belief tree of this many nodes (their beliefs, edges and
+/// caches: about ten allocations each; search_and_safety, 1.4 M nodes: 3.1 s at load 6).
+double TreeTeardownSeconds(size_t nodes);
 
 /// The end of a point-based run: the lower bound's vectors with the stats at b0 (the bounds,
 /// converged, timed out at the limit or for the reserve, or interrupted; the peak vector count).

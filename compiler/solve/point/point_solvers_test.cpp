@@ -66,5 +66,39 @@ TEST_P(TigerSolver, BoundsBracketExactValue) {
 
 INSTANTIATE_TEST_SUITE_P(All, TigerSolver, ::testing::Values("pbvi", "perseus", "hsvi2", "sarsop"));
 
+// --max-memory (PointOptions::max_memory): far above the process it changes nothing; below it
+// the search ends before its first trial with the initial bounds, and says so.
+class MemoryLimit : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MemoryLimit, FarAboveChangesNothingBelowStopsAtOnce) {
+  ir::Model m = support::Tiger95();
+  auto run = [&](uint64_t max_memory) {
+    SolverOptions opts;
+    opts.solver = GetParam();
+    opts.point.precision = 1e-3;
+    opts.point.max_memory = max_memory;
+    auto solver = MakeSolver(opts);
+    EXPECT_TRUE(solver.ok());
+    StopControl stop(std::nullopt);
+    auto res = (**solver)(m, stop);
+    EXPECT_TRUE(res.ok());
+    return std::move(*res);
+  };
+  const SolveResult free = run(0), roomy = run(uint64_t{1} << 50), tight = run(1);
+  ASSERT_EQ(free.value_function.vectors.size(), roomy.value_function.vectors.size());
+  for (size_t i = 0; i < free.value_function.vectors.size(); ++i)
+    EXPECT_EQ(free.value_function.vectors[i].values, roomy.value_function.vectors[i].values);
+  EXPECT_EQ(*free.stats.lower, *roomy.stats.lower);
+  EXPECT_FALSE(roomy.stats.memory_stopped);
+  EXPECT_EQ(roomy.stats.memory_refused_vectors, 0);
+  EXPECT_TRUE(tight.stats.memory_stopped);
+  EXPECT_EQ(tight.stats.iterations, 0);
+  EXPECT_FALSE(tight.stats.converged);
+  EXPECT_LE(*tight.stats.lower, kTigerExact + 1e-6);
+  EXPECT_GE(*tight.stats.upper, kTigerExact - 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Search, MemoryLimit, ::testing::Values("hsvi2", "sarsop"));
+
 }  // namespace
 }  // namespace ipomdpc::solve::point

@@ -97,7 +97,9 @@ class SarsopSearch {
       double Ut = (Up - rest_u) / (g_ * pz);
       SamplePoints(edges[k_best].child, Lt, Ut, eps_t / g_, t + 1);
     }
-    st_.Backup(n, best_a);
+    // Out of time, the path's backups are left undone (a deep trial's unwinding took 5 s past
+    // the solver's limit on Hallway2 at load 9); the bounds stay valid.
+    if (!st_.OutOfTime()) st_.Backup(n, best_a);
   }
 
   static constexpr int kMaxDepth = 2000;
@@ -120,6 +122,12 @@ diag::Expected<SolveResult> Sarsop::operator()(const ir::Model& m, const StopCon
     if (st.lower().size() > pruned_at + pruned_at / 10 + 16 && prune_visits <= st.backups) {
       prune_visits += search.PruneVectors();
       pruned_at = st.lower().size();
+    } else if (st.memory_full() && st.lower().size() != pruned_at) {
+      // Out of memory for vectors (--max-memory): prune now, whatever it costs, so that the
+      // room freed takes the vectors of the next backups.
+      prune_visits += search.PruneVectors();
+      pruned_at = st.lower().size();
+      st.ClearMemoryFull();
     }
   });
 }

@@ -4,7 +4,7 @@
 //   input hash:      d7b0826071c04cd82e28ce5e1e6f9f47cabf57a24e914dbe57e38a1de53c34e7 (SHA-256 of the canonical model and options)
 //   solver:          sarsop
 //   run:             complete (the solver ended on its own)
-//   certified value: 34.88823455374251 (exact evaluation of this graph at the start belief)
+//   certified value: 34.8882345537431 (exact evaluation of this graph at the start belief)
 //   tables:          successor 27 x 1920 entries of 5 bits (packed rows), 32403 bytes; action 27 entries of 2 bits (packed), 10 bytes
 //   information bound of the successor table: 32400.00 bytes
 #ifndef IPOMDPC_GENERATED_SEARCH_AND_SAFETY_H_
@@ -1991,7 +1991,7 @@ static inline uint32_t search_and_safety_encode_observation(search_and_safety_hu
 #define SEARCH_AND_SAFETY_MODEL_HASH "d7b0826071c04cd82e28ce5e1e6f9f47cabf57a24e914dbe57e38a1de53c34e7" /* SHA-256 of the canonical model and options */
 #define SEARCH_AND_SAFETY_SOLVER "sarsop"
 #define SEARCH_AND_SAFETY_RUN_COMPLETE 1 /* 0: the run was cut short */
-#define SEARCH_AND_SAFETY_CERTIFIED_VALUE 34.88823455374251 /* exact value of this graph at b0 */
+#define SEARCH_AND_SAFETY_CERTIFIED_VALUE 34.8882345537431 /* exact value of this graph at b0 */
 #define SEARCH_AND_SAFETY_NUM_NODES 27u
 #define SEARCH_AND_SAFETY_NUM_ACTIONS 3u
 #define SEARCH_AND_SAFETY_NUM_OBSERVATIONS 1920u

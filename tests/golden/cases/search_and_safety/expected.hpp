@@ -4,7 +4,7 @@
 //   input hash:      fda6a6fce29fb5ec8825131d3819d125c9b3b931acbdb1dc723982a3d54cfbb7 (SHA-256 of the canonical model and options)
 //   solver:          sarsop
 //   run:             complete (the solver ended on its own)
-//   certified value: 34.88823455374251 (exact evaluation of this graph at the start belief)
+//   certified value: 34.8882345537431 (exact evaluation of this graph at the start belief)
 //   tables:          successor 27 x 1920 entries of 5 bits (packed rows), 32403 bytes; action 27 entries of 2 bits (packed), 10 bytes
 //   information bound of the successor table: 32400.00 bytes
 #ifndef IPOMDPC_GENERATED_SEARCH_AND_SAFETY_HPP_
@@ -1996,7 +1996,7 @@ inline constexpr const char kCompilerVersion[] = "0.1.0";
 inline constexpr const char kModelHash[] = "fda6a6fce29fb5ec8825131d3819d125c9b3b931acbdb1dc723982a3d54cfbb7";  // SHA-256 of the canonical model and options
 inline constexpr const char kSolver[] = "sarsop";
 inline constexpr bool kRunComplete = true;  // false: the run was cut short
-inline constexpr double kCertifiedValue = 34.88823455374251;  // exact value of this graph at b0
+inline constexpr double kCertifiedValue = 34.8882345537431;  // exact value of this graph at b0
 inline constexpr std::uint32_t kNumNodes = 27;
 inline constexpr std::uint32_t kNumActions = 3;
 inline constexpr std::uint32_t kNumObservations = 1920;
