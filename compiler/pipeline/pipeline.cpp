@@ -76,11 +76,12 @@ double PostSolveReserve(double time_limit) {
 double FinishSecondsEstimate(const ir::Model& m, int64_t vectors, bool writes_vectors) {
   // The export of each vector and the plans' graph (policy::PlansSeconds), and written vectors
   // (text); docs/point-solvers.md, "Time limits".
-  // The plans' graph and as much again for the belief method's graph before it (its best
-  // vectors, backup residual and evaluation), minimization and certification: on
-  // search_and_safety after a 120-s solve (about 4,200 vectors, load 6) the plans' graph took
-  // 18.7 s, all the rest 8.3 s.
-  double t = 0.05 + 1.6 * policy::PlansSeconds(m, vectors);
+  // The plans' graph, and the belief method's graph before it (its best vectors, backup
+  // residual and evaluation), minimization and certification, together about as much again
+  // and a half: on search_and_safety after a 120-s solve (about 4,200 vectors, load 6) the
+  // plans' graph took 8 s, the rest 12 s with the tree's teardown; at 1.6 x PlansSeconds the
+  // plans were not tried for lack of time (certified 34.02 against a lower bound of 34.96).
+  double t = 0.05 + 2.6 * policy::PlansSeconds(m, vectors);
   if (writes_vectors) t += 3e-7 * static_cast<double>(vectors) * m.num_states();
   return t;
 }
