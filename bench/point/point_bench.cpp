@@ -29,6 +29,7 @@
 
 #include "core/stop.hpp"
 #include "pipeline/load.hpp"
+#include "solve/point/belief_tree.hpp"
 #include "solve/solver.hpp"
 
 namespace {
@@ -46,13 +47,7 @@ long StatusKiB(const char* key) {
   return -1;
 }
 long PeakRssKiB() { return StatusKiB("VmHWM:"); }
-// Resident memory now, from /proc/self/statm (cheaper than /proc/self/status: once per trial).
-double RssMiB() {
-  std::ifstream f("/proc/self/statm");
-  long size = 0, resident = 0;
-  f >> size >> resident;
-  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
-}
+double RssMiB() { return ipomdpc::solve::point::ResidentBytes() / (1 << 20); }
 
 }  // namespace
 

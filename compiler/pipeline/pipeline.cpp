@@ -296,7 +296,7 @@ diag::Expected<Result> Run(const ir::Model& m, const Options& o) {
     certified = CertifyFileVectors(m, o.policy->vectors, co);
   else
     certified = policy::Certify(m, out.solved, co);
- if (!certified) return certified.take_error();
+  if (!certified) return certified.take_error();
   out.certified_horizon = co.eval.horizon;
   if (co.merge_tolerance && !o.merge_tolerance) {  // merged within the solver's gap: say so
     const std::string given = "ipomdpc: note: --merge-tolerance " + ir::FormatDouble(*co.merge_tolerance) + ": ";

@@ -181,8 +181,6 @@ void SearchState::ReportProgress(const std::string& solver, bool force) {
                    true);
 }
 
-namespace {
-// Resident bytes of this process (/proc/self/statm; 0 when unknown).
 double ResidentBytes() {
   std::FILE* f = std::fopen("/proc/self/statm", "r");
   if (!f) return 0;
@@ -192,7 +190,6 @@ double ResidentBytes() {
   if (got != 2) return 0;
   return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE));
 }
-}  // namespace
 
 bool SearchState::MeasureMemory() {
   // Every 16th trial, or every trial once the vectors' estimate is past half the limit.

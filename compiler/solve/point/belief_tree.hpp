@@ -18,6 +18,10 @@
 
 namespace ipomdpc::solve::point {
 
+/// Resident bytes of this process now (/proc/self/statm, cheap enough for once per trial; 0 when
+/// unknown): the solvers' memory limit and bench/point's cap read it.
+double ResidentBytes();
+
 struct Edge {
   int z;
   double p;
