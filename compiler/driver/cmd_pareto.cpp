@@ -24,6 +24,7 @@
 #include "core/stop.hpp"
 #include "driver/commands.hpp"
 #include "driver/load.hpp"
+#include "driver/solver_flags.hpp"
 #include "driver/validators.hpp"
 #include "pipeline/pareto.hpp"
 
@@ -52,12 +53,7 @@ int Run(ParetoCommand& c) {
   po.use_nlp = !c.no_nlp;
   po.use_bnb = !c.no_bnb;
   po.nlp_restarts = c.restarts;
-  auto limit = [](double given) -> std::optional<double> {
-    if (given < 0) return solve::kDefaultTimeLimitSeconds;
-    if (given == 0) return std::nullopt;
-    return given;
-  };
-  po.time_limit_per_point = limit(c.time_limit);
+  po.time_limit_per_point = TimeLimitFromFlag(c.time_limit);
   if (c.bnb_time_limit > 0) po.bnb_time_limit = c.bnb_time_limit;
   auto pts = pipeline::ParetoFront(*model, c.budgets, so, po);
   if (!pts) return ReportError(pts.error());

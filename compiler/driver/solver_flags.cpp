@@ -12,11 +12,16 @@
 
 namespace ipomdpc::driver {
 
+std::optional<double> TimeLimitFromFlag(double given) {
+  if (given < 0) return solve::kDefaultTimeLimitSeconds;
+  if (given == 0) return std::nullopt;
+  return given;
+}
+
 solve::SolverOptions SolverFlags::Options() const {
   solve::SolverOptions o = options;
   if (horizon >= 0) o.horizon = horizon;
-  if (time_limit < 0) o.time_limit = solve::kDefaultTimeLimitSeconds;
-  else if (time_limit > 0) o.time_limit = time_limit;  // 0: no limit
+  if (auto limit = TimeLimitFromFlag(time_limit)) o.time_limit = limit;
   if (max_nodes >= 0) o.controller.max_nodes = max_nodes;
   if (restarts >= 0) o.controller.nlp.restarts = restarts;
   o.progress = !quiet && (progress || core::Progress::StderrIsTerminal());

@@ -13,6 +13,10 @@
 
 namespace ipomdpc::driver {
 
+/// A --time-limit flag's value as a limit: not given (< 0) the default
+/// solve::kDefaultTimeLimitSeconds, 0 none, else the seconds given.
+std::optional<double> TimeLimitFromFlag(double given);
+
 struct SolverFlags {
   solve::SolverOptions options;  ///< defaults from solve/options.hpp; set flags written into it
   int horizon = -1;              ///< -1: not given (and likewise below)
