@@ -14,5 +14,5 @@ add_library(ipomdpc_core STATIC
 )
 target_link_libraries(ipomdpc_core PUBLIC ipomdpc_ir Threads::Threads PRIVATE ipomdpc_suitesparse ipomdpc_warnings)
 if(IPOMDPC_BUILD_TESTS)
-  ipomdpc_add_test(core_test SOURCES evaluate_test.cpp LIBS ipomdpc_core ipomdpc_policy ipomdpc_test_support)
+  ipomdpc_add_test(core_test SOURCES evaluate_test.cpp worker_pool_test.cpp LIBS ipomdpc_core ipomdpc_policy ipomdpc_test_support)
 endif()

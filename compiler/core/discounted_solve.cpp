@@ -65,11 +65,15 @@ DiscountedSolution SolveDiscounted(const ApplyFn& P, double mass, const Eigen::V
     out.converged = true;
     return out;
   }
+  auto stop_now = [&] { return opts.stop && opts.stop->ShouldStop(); };
   bool use_krylov = true;
   int stalls = 0;
   Eigen::VectorXd y(n), rk(n), r0(n), p(n), v(n), s(n), t(n);
   for (int64_t chunk = 0;; ++chunk) {
-    if (chunk > 0 && ((opts.stop && opts.stop->ShouldStop()) || out.iterations >= opts.max_iterations)) {
+    // Polled before the first chunk too: the start's residual already bounds its error, and a
+    // chunk started past the limit ran on for up to a second (hallway's 873-node graph under
+    // load, 20 iterations of two products each).
+    if (stop_now() || (chunk > 0 && out.iterations >= opts.max_iterations)) {
       out.stopped = true;
       return out;
     }
@@ -83,6 +87,10 @@ DiscountedSolution SolveDiscounted(const ApplyFn& P, double mass, const Eigen::V
       v.setZero();
       p.setZero();
       for (int k = 0; k < opts.chunk; ++k) {
+        if (k > 0 && stop_now()) {  // the chunk's iterate is not certified: the best so far stands
+          out.stopped = true;
+          return out;
+        }
         const double rho1 = Dot(r0, rk);
         if (rho1 == 0 || !std::isfinite(rho1)) {
           broke = k == 0;
@@ -115,6 +123,10 @@ DiscountedSolution SolveDiscounted(const ApplyFn& P, double mass, const Eigen::V
       const int64_t sweeps =
           std::min<int64_t>(opts.chunk, std::max<int64_t>(1, opts.max_iterations - out.iterations));
       for (int64_t k = 0; k < sweeps; ++k) {
+        if (k > 0 && stop_now()) {
+          out.stopped = true;
+          return out;
+        }
         P(y, &px);
         y = r + gamma * px;
       }

@@ -6,8 +6,9 @@
 //
 // BiCGSTAB on I - gamma P in chunks of `chunk` iterations, each chunk certified by its true
 // residual, with value iteration (a contraction, always converging) taking over when the Krylov
-// method stalls or breaks down. The first chunk always runs, so a cut solve has a bound; after it
-// the stop is polled between chunks. Cost per chunk: O(chunk) products with P.
+// method stalls or breaks down. The stop is polled before every iteration: a cut solve returns
+// the best certified iterate so far (at worst the start, whose residual bounds its error).
+// Cost per chunk: O(chunk) products with P.
 //
 // P is either a sparse matrix or an operator (x -> P x, e.g. a policy graph's transition applied
 // node by node without ever forming the matrix). Reductions are summed sequentially in index

@@ -274,11 +274,13 @@ diag::Expected<Evaluation> SolveVisited(const ir::Model& m, const PolicyGraph& g
   const int64_t n_pairs = static_cast<int64_t>(v.pairs.size());
   Eigen::VectorXd R(n_pairs), guess;
   for (int64_t i = 0; i < n_pairs; ++i) R[i] = m.R(v.pairs[i].second, g.action[v.pairs[i].first]);
-  const Eigen::VectorXd values = ValuesOf(g, S);
-  if (values.size() > 0) {
+  // The graph's own values at the pairs, read in place (no stacked copy of nodes x states).
+  const bool has_values = g.values.size() == static_cast<size_t>(g.num_nodes()) &&
+                          std::all_of(g.values.begin(), g.values.end(),
+                                      [S](const Eigen::VectorXd& x) { return x.size() == S; });
+  if (has_values) {
     guess.resize(n_pairs);
-    for (int64_t i = 0; i < n_pairs; ++i)
-      guess[i] = values[static_cast<int64_t>(v.pairs[i].first) * S + v.pairs[i].second];
+    for (int64_t i = 0; i < n_pairs; ++i) guess[i] = g.values[v.pairs[i].first][v.pairs[i].second];
   }
   const int threads = std::max(1, opts.threads);
   std::unique_ptr<WorkerPool> pool;
@@ -323,7 +325,7 @@ diag::Expected<Evaluation> SolveVisited(const ir::Model& m, const PolicyGraph& g
   if (!x) return x.take_error();
   ev.visited_pairs = n_pairs;
   ev.V = Eigen::MatrixXd::Zero(g.num_nodes(), S);
-  if (values.size() > 0)
+  if (has_values)
     for (int n = 0; n < g.num_nodes(); ++n) ev.V.row(n) = g.values[n].transpose();
   for (int64_t i = 0; i < n_pairs; ++i) ev.V(v.pairs[i].first, v.pairs[i].second) = (*x)[i];
   ev.value_at_start = ev.V.row(g.start).dot(m.start);
@@ -358,22 +360,26 @@ std::optional<diag::Diagnostic> CheckGraph(const ir::Model& m, const PolicyGraph
 diag::Expected<Evaluation> Evaluate(const ir::Model& m, const PolicyGraph& g, const EvaluateOptions& opts) {
   if (auto err = CheckGraph(m, g)) return *err;
   const int N = g.num_nodes(), A = m.num_actions(), Z = m.num_observations();
-  std::vector<Weighted> actions(N), succ(static_cast<size_t>(N) * A * Z);
-  for (int n = 0; n < N; ++n) {
-    actions[n] = {{g.action[n], 1.0}};
-    for (int z = 0; z < Z; ++z)
-      succ[(static_cast<size_t>(n) * A + g.action[n]) * Z + z] = {{g.Next(n, z), 1.0}};
-  }
   const int64_t dim = static_cast<int64_t>(N) * m.num_states();
-  if (MatrixFree(m, dim, opts)) {
+  const bool matrix_free = MatrixFree(m, dim, opts);
+  if (matrix_free) {
     // Large: only the pairs visited from b0 when they are fewer (a nearly observable model's).
     if (opts.visits && !opts.visits->index.empty() &&
         static_cast<int64_t>(opts.visits->pairs.size()) <= dim / 2)
       return SolveVisited(m, g, *opts.visits, opts);
     Visits v = opts.visits ? Visits{} : VisitedPairs(m, g, dim / 2);
     if (!v.index.empty()) return SolveVisited(m, g, v, opts);
-    return SolveMatrixFree(m, N, g.start, actions, succ, opts, ValuesOf(g, m.num_states()));
   }
+  // The graph as a controller (nodes x actions x observations lists: built only here, as they
+  // are large on a model with many observations: about 1.6 GB for 600 nodes, 3 actions and
+  // 25,600 observations).
+  std::vector<Weighted> actions(N), succ(static_cast<size_t>(N) * A * Z);
+  for (int n = 0; n < N; ++n) {
+    actions[n] = {{g.action[n], 1.0}};
+    for (int z = 0; z < Z; ++z)
+      succ[(static_cast<size_t>(n) * A + g.action[n]) * Z + z] = {{g.Next(n, z), 1.0}};
+  }
+  if (matrix_free) return SolveMatrixFree(m, N, g.start, actions, succ, opts, ValuesOf(g, m.num_states()));
   auto sys = BuildSystem(m, N, actions, succ);
   return Solve(m, sys, g.num_nodes(), g.start, opts);
 }

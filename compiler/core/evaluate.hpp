@@ -47,8 +47,7 @@ struct EvaluateOptions {
   /// Time budget (--time-limit, Ctrl-C): when given and it has a deadline or was interrupted,
   /// systems over kDirectMaxDim unknowns are solved iteratively (same tolerance) instead of by
   /// the LU, whose cost cannot be bounded (dense fill-in: seconds at 5000 unknowns), and the
-  /// iteration (every finite-horizon step, every chunk after the first of the iterative solve)
-  /// polls it; past it, Evaluate fails with an error saying so, or with bound_when_cut returns
+  /// iteration (every finite-horizon step, every iteration of the iterative solve) polls it; past it, Evaluate fails with an error saying so, or with bound_when_cut returns
   /// its iterate and bound. Small systems always use the LU (milliseconds).
   const StopControl* stop = nullptr;
   /// Workers for the iterative solve of large systems (the result does not depend on it).
@@ -58,8 +57,8 @@ struct EvaluateOptions {
   /// Iterative only: at most this many value-iteration sweeps.
   int64_t max_iterations = 10000000;
   /// When the iteration is cut (stop, or max_iterations) after at least one sweep, return its
-  /// iterate with Evaluation::error_bound instead of failing. (The first chunk of the iterative
-  /// solve of a large system always runs, O(nnz) work, so it always has a bound.)
+  /// iterate with Evaluation::error_bound instead of failing. (The iterative solve of a large
+  /// system always has a bound: that of its start, from one product, O(nnz) work.)
   bool bound_when_cut = false;
 };
 

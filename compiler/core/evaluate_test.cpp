@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/discounted_solve.hpp"
 #include "policy/minimize.hpp"
 #include "support/models.hpp"
 
@@ -93,6 +94,32 @@ TEST(Evaluate, CutValueIterationBracketsTheExactValues) {
   ASSERT_TRUE(none.ok());
   EXPECT_EQ(none->error_bound, 0);
   EXPECT_EQ(Evaluate(m, ListenOnceThenOpen())->error_bound, 0);  // LU: exact
+}
+
+// A solve whose limit has already passed does no iteration (a chunk started past the limit ran
+// on for up to a second on hallway under load): it returns its start with the start's residual
+// bound, which holds (checked against the direct solution of the same 2x2 system).
+TEST(SolveDiscounted, PastTheLimitReturnsTheStartWithAValidBound) {
+  // x = r + 0.9 P x with P = [[0.5, 0.5], [0, 1]], r = (1, 2): x1 = 20, x0 = (1 + 9) / 0.55.
+  RowSparse P(2, 2);
+  P.insert(0, 0) = 0.5;
+  P.insert(0, 1) = 0.5;
+  P.insert(1, 1) = 1.0;
+  P.makeCompressed();
+  const Eigen::Vector2d r(1, 2), exact(10 / 0.55, 20);
+  const StopControl expired(0.0);
+  DiscountedSolveOptions o;
+  o.stop = &expired;
+  DiscountedSolution cut = SolveDiscounted(P, r, 0.9, Eigen::Vector2d(5, 5), o);
+  EXPECT_TRUE(cut.stopped);
+  EXPECT_EQ(cut.iterations, 0);
+  EXPECT_EQ(cut.x, Eigen::Vector2d(5, 5));
+  EXPECT_GT(cut.bound, 0);
+  EXPECT_LE((cut.x - exact).cwiseAbs().maxCoeff(), cut.bound);
+  DiscountedSolution full = SolveDiscounted(P, r, 0.9, Eigen::Vector2d(5, 5), DiscountedSolveOptions{});
+  EXPECT_TRUE(full.converged);
+  EXPECT_NEAR(full.x[0], exact[0], 1e-8);
+  EXPECT_NEAR(full.x[1], exact[1], 1e-8);
 }
 
 TEST(Evaluate, FiniteHorizon) {

@@ -56,8 +56,25 @@ void WorkerPool::Run(int n, const std::function<void(int, int)>& fn) {
     wake_.notify_all();
   }
   for (int t = 0; t < n; t += workers) fn(t, 0);
-  for (auto& h : helpers_)
-    while (h->done.load(std::memory_order_acquire) != job) IPOMDPC_PAUSE();
+  auto all_done = [&] {
+    for (auto& h : helpers_)
+      if (h->done.load() != job) return false;
+    return true;
+  };
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  for (int spins = 1; !all_done(); ++spins) {
+    IPOMDPC_PAUSE();
+    if (spins % 64 == 0 && std::chrono::steady_clock::now() >= until) {
+      // Sequentially consistent with the helpers' "done" store and their read of this flag:
+      // either the re-check under the lock sees every helper done, or the last one to finish
+      // sees the flag and notifies (under the lock, so not before this waits).
+      std::unique_lock<std::mutex> lock(mu_);
+      caller_sleeping_.store(true);
+      finished_.wait(lock, all_done);
+      caller_sleeping_.store(false, std::memory_order_relaxed);
+      break;
+    }
+  }
 }
 
 void WorkerPool::Work(int worker) {
@@ -89,7 +106,11 @@ void WorkerPool::Work(int worker) {
     if (quit_.load(std::memory_order_relaxed)) return;
     for (int t = worker; t < tasks_; t += workers) (*fn_)(t, worker);
     seen = job;
-    me.done.store(job, std::memory_order_release);
+    me.done.store(job);
+    if (caller_sleeping_.load()) {
+      std::lock_guard<std::mutex> lock(mu_);
+      finished_.notify_one();
+    }
   }
 }
 

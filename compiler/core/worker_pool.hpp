@@ -4,7 +4,10 @@
 // a bound sweep) cost a hand-over, not a thread start. Run() splits its tasks statically: worker
 // w does tasks w, w + size(), w + 2 size(), ... (the caller's thread is worker 0). A worker spins
 // briefly for the next job before it sleeps, so back-to-back jobs are handed over in well under a
-// microsecond and an idle pool costs no CPU.
+// microsecond and an idle pool costs no CPU; the caller, done with its share, spins as briefly
+// for the helpers to finish theirs and then sleeps too (on a loaded machine a helper may wait
+// milliseconds for a core, and a caller spinning all that time burned CPU time that a time
+// limit counts: hallway's policy evaluation under load, about 0.5 s in a second).
 
 #include <atomic>
 #include <condition_variable>
@@ -48,8 +51,10 @@ class WorkerPool {
   const std::function<void(int, int)>* fn_ = nullptr;
   int tasks_ = 0;
   std::atomic<bool> quit_{false};
+  std::atomic<bool> caller_sleeping_{false};
   std::mutex mu_;
-  std::condition_variable wake_;
+  std::condition_variable wake_;      ///< helpers: a job or quit
+  std::condition_variable finished_;  ///< the caller: every helper is done
 };
 
 }  // namespace ipomdpc::core

@@ -61,6 +61,13 @@ RunResult RunIpomdpc(const std::vector<std::string>& args, const fs::path& cwd, 
 // 0.04 s (compile --solver hsvi2 --time-limit 2), every --time-limit run on search_and_safety
 // below 0 (its whole run took at most 0.70 CPU s at a 1-s limit); worst wall-clock overshoot
 // 2.5 s (incprune on search_and_safety, waiting for a core). The bound is 1 s, 5x that worst.
+// `compile hallway --solver pbvi --time-limit 2` once measured above it (a fresh clone's first
+// CTest run; 0.73 on the second: 2.73 CPU s in all) because the policy evaluation went on past
+// the limit (an iterative solve's first chunk was not polled) with its caller spinning for a
+// helper thread that waited for a core; both fixed, 20 runs beside a looping CTest -j2 (load
+// 5-7): at most 1.54 CPU s in all and 0.15 s of wall clock past the limit (before: 1.91 CPU s,
+// 1.2-1.9 s of wall clock past it), so its measure stays below 0; over 4 repetitions of this
+// test and the huge-model one at the same load the worst wall-clock figure was 0.29 s.
 constexpr double kOvershoot = 1.0;
 
 // Under the sanitizers (ASan+UBSan, about 6x slower: search_and_safety with bpi at a 1-s limit
