@@ -54,26 +54,39 @@ std::string Fmt(double v) {
 }
 
 // The graph of the solver's own successor choices: node i = vector i. Successors the solver left
-// open (-1) go to the start vector; `missing` counts those an observation can reach.
-PolicyGraph FromSuccessors(const ir::Model& m, const core::ValueFunction& vf, int start_vec, int* missing) {
+// open (-1) go to the start vector; `missing` counts those an observation can reach. With
+// `indices_only` each node's value is its vector's index (a 1-vector) instead of the vector, so
+// that the graph can be renumbered and pruned without copying |S| doubles per vector
+// (WithVectors puts them in afterwards).
+PolicyGraph FromSuccessors(const ir::Model& m, const core::ValueFunction& vf, int start_vec, int* missing,
+                           bool indices_only = false) {
   const auto& vs = vf.vectors;
   const int K = static_cast<int>(vs.size()), S = m.num_states(), Z = m.num_observations();
+  // Impossible observations only matter if some state can produce them after the action:
+  // emits[a][z], read off O_a's nonzeros once (a point-based solver's plans leave most of a
+  // large model's observations open: search_and_safety at 10^5 states, 25,600 of them).
+  std::vector<std::vector<char>> emits(static_cast<size_t>(m.num_actions()));
+  auto emitted = [&](int a, int z) {
+    auto& e = emits[static_cast<size_t>(a)];
+    if (e.empty()) {
+      e.assign(static_cast<size_t>(Z), 0);
+      for (int s = 0; s < S; ++s)
+        for (ir::SparseMatrix::InnerIterator o(m.O[a], s); o; ++o)
+          if (o.value() > 0) e[static_cast<size_t>(o.col())] = 1;
+    }
+    return e[static_cast<size_t>(z)] != 0;
+  };
   PolicyGraph g;
   g.num_observations = Z;
   g.action.resize(K);
   g.next.resize(static_cast<size_t>(K) * Z);
   for (int i = 0; i < K; ++i) {
     g.action[i] = vs[i].action;
-    g.values.push_back(vs[i].values);
+    g.values.push_back(indices_only ? Eigen::VectorXd::Constant(1, i) : vs[i].values);
     for (int z = 0; z < Z; ++z) {
       int j = vs[i].successor[z];
       if (j < 0) {
-        // Impossible observations only matter if some state can produce them after this action.
-        bool possible = false;
-        for (int s = 0; s < S && !possible; ++s)
-          for (ir::SparseMatrix::InnerIterator o(m.O[vs[i].action], s); o; ++o)
-            if (o.col() == z && o.value() > 0) possible = true;
-        if (possible) ++*missing;
+        if (emitted(vs[i].action, z)) ++*missing;
         j = start_vec;
       }
       g.next[static_cast<size_t>(i) * Z + z] = j;
@@ -81,6 +94,11 @@ PolicyGraph FromSuccessors(const ir::Model& m, const core::ValueFunction& vf, in
   }
   g.start = start_vec;
   return RemoveUnreachable(g);
+}
+
+// FromSuccessors(..., indices_only) with each node's vector put in place of its index.
+void WithVectors(const core::ValueFunction& vf, PolicyGraph& g) {
+  for (auto& v : g.values) v = vf.vectors[static_cast<size_t>(v[0])].values;
 }
 
 // Largest transposed copy of the vectors ByBeliefs makes for its best-vector search.
@@ -151,9 +169,16 @@ PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int sta
 
 // Closedness, exact evaluation and the report of one extracted graph (its values = the vectors).
 // `visits` (when not empty) are g's visits from b0: closedness is then judged at those pairs.
-void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missing, const EvaluateOptions& eval,
+void Finish(const ir::Model& m, PolicyGraph& g, const Visits& given, int missing, const EvaluateOptions& eval,
             ExtractReport& rep) {
   const int64_t dim = static_cast<int64_t>(g.num_nodes()) * m.num_states();
+  // A large graph without its visits: found here when they are at most half of the pairs (as
+  // Evaluate would), so that closedness is judged where the graph goes, not over every state
+  // (600 nodes x 102,400 states x 712 terms per pair: minutes).
+  Visits found;
+  const bool looked = given.index.empty() && dim > core::kDirectMaxDimUnbudgeted;
+  if (looked) found = core::VisitedPairs(m, g, std::min<int64_t>(kMaxVisitedPairs, dim / 2));
+  const Visits& visits = given.index.empty() ? found : given;
   bool residual_from_evaluation = false;
   rep.backup_residual = 0;
   if (visits.index.empty()) {
@@ -172,8 +197,9 @@ void Finish(const ir::Model& m, PolicyGraph& g, const Visits& visits, int missin
   rep.closed = rep.backup_residual <= tol;
   EvaluateOptions eo = eval;
   eo.bound_when_cut = true;
-  if (!visits.index.empty()) eo.visits = &visits;
- auto ev = core::Evaluate(m, g, eo);
+  // (Also when none were found: over half the pairs are visited, Evaluate need not look again.)
+  if (!visits.index.empty() || looked) eo.visits = &visits;
+  auto ev = core::Evaluate(m, g, eo);
   if (residual_from_evaluation) {
     rep.backup_residual = ev && ev->guess_residual >= 0 ? ev->guess_residual : 0;
     rep.closed = rep.backup_residual <= tol;
@@ -251,16 +277,27 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const PolicyGraph& graph
   return g;
 }
 
-double PlansSeconds(const ir::Model& m, int64_t vectors) {
-  // About four tenths of vectors x states pairs visited, each a T row times O rows, three
-  // passes; and the export of each vector (values, witness, successors). (search_and_safety,
-  // about 4,200 vectors: the plans' graph took 18.7 s after a 120-s solve at load 6, a slowdown
-  // of about 2; the first estimate, a tenth, was four times short.)
-  const double S = m.num_states(), Z = m.num_observations(), A = std::max(1, m.num_actions());
+namespace {
+// The plans' graph's cost per visited pair: a T row times O rows, about three passes (the
+// visits, the backup residual or the evaluation's, the pruning).
+double PlansPairSeconds(const ir::Model& m) {
+  const double S = m.num_states(), A = std::max(1, m.num_actions());
   const double row = (static_cast<double>(m.TransitionNonzeros()) / (A * S)) *
                      (static_cast<double>(m.ObservationNonzeros()) / (A * S));
-  const double k = static_cast<double>(vectors);
-  return 0.4 * k * S * row * 3 * 1.5e-9 + 2e-9 * k * (S + Z);
+  return row * 3 * 1.5e-9;
+}
+
+// Its cost per vector: the successor table and the export of each vector.
+double PlansCopySeconds(const ir::Model& m, int64_t vectors) {
+  return 2e-9 * static_cast<double>(vectors) * (m.num_states() + m.num_observations());
+}
+}  // namespace
+
+double PlansSeconds(const ir::Model& m, int64_t vectors) {
+  // As if four tenths of vectors x states pairs were visited (search_and_safety, about 4,200
+  // vectors: the plans' graph took 18.7 s after a 120-s solve at load 6, a slowdown of about 2;
+  // the first estimate, a tenth, was four times short).
+  return 0.4 * static_cast<double>(vectors) * m.num_states() * PlansPairSeconds(m) + PlansCopySeconds(m, vectors);
 }
 
 diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf, ExtractReport* report,
@@ -297,29 +334,46 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   }
   // The vectors best at the beliefs the graph reaches: often worth more than the vectors say
   // (each node looks one step ahead at the final set), but not always.
- PolicyGraph g = ByBeliefs(m, vf, start_vec);
+  PolicyGraph g = ByBeliefs(m, vf, start_vec);
   Finish(m, g, Visits{}, 0, eval, rep);
   const bool stopped = eval.stop ? eval.stop->ShouldStop() : core::StopControl::Interrupted();
   if (!use_successors || (rep.evaluated && !rep.lost_value) || stopped) return g;
-  if (eval.stop && eval.stop->HasDeadline() && eval.stop->Remaining() < PlansSeconds(m, K)) {
-    // Under a time limit: only when the plans' graph can be built and certified in time.
+  auto not_tried = [&] {
     rep.message += std::string(rep.message.empty() ? "" : "; ") +
                    "the solver's plans (worth the lower bound) were not tried: too little time left";
     return g;
+  };
+  // Under a time limit: only when the plans' graph can be built and certified in time, by the
+  // estimate (PlansSeconds) and, as its cost is that of its visited pairs (a few passes over
+  // each), unknown before they are followed, by following them only up to the number the time
+  // left allows. (Without the estimate, the 10^5-state member's 1,569 nodes built their visit
+  // index, 0.6 GB, and found more pairs than 30 s allow: the process peaked 0.4 GB higher.)
+  int64_t max_pairs = kMaxVisitedPairs;
+  if (eval.stop && eval.stop->HasDeadline()) {
+    const double left = eval.stop->Remaining() - PlansCopySeconds(m, K);
+    if (eval.stop->Remaining() < PlansSeconds(m, K) || left <= 0) return not_tried();
+    max_pairs = std::min<double>(max_pairs, std::max(1.0, 0.5 * left / PlansPairSeconds(m)));
   }
   // A point-based solver's plans (rooted): each vector is the backup of the vectors its plan
   // names, so followed from b0 they are worth exactly the value function there. Edges never
-  // taken from b0 go to the start node and the nodes only they reached are dropped.
+  // taken from b0 go to the start node and the nodes only they reached are dropped. Built on the
+  // vectors' indices, with the vectors of the nodes kept put in at the end (a copy of every
+  // vector, and another in the renumbering, took the 10^5-state member past 9 GB).
   ExtractReport by_beliefs = rep;
   ExtractReport plans = rep;
   plans.from_successors = true;
   int missing = 0;
-  PolicyGraph p = FromSuccessors(m, vf, start_vec, &missing);
+  PolicyGraph p = FromSuccessors(m, vf, start_vec, &missing, /*indices_only=*/true);
   Visits visits;
   const int before = p.num_nodes();
-  p = core::PruneUnvisited(m, p, core::VisitedPairs(m, p, kMaxVisitedPairs), &visits);
+  {
+    Visits all = core::VisitedPairs(m, p, max_pairs);
+    if (all.index.empty() && max_pairs < kMaxVisitedPairs) return not_tried();
+    p = core::PruneUnvisited(m, p, all, &visits);
+  }
+  WithVectors(vf, p);
   plans.unvisited_nodes = before - p.num_nodes();
- Finish(m, p, visits, missing, eval, plans);
+  Finish(m, p, visits, missing, eval, plans);
   // The plans' graph is larger (every vector it names): kept when it is worth clearly more, by
   // over a thousandth of the value (4x3.95 with sarsop: 1.88988 with 3,086 nodes against
   // 1.88960 with 53; search_and_safety after 10 s: 34.89 against 31.9).

@@ -53,8 +53,10 @@ struct ExtractReport {
 /// (PruneUnvisited), are worth exactly the vectors there; the better of the two is returned.
 /// Seconds the plans' graph of a point-based solver's `vectors` vectors takes to build and
 /// certify on m (measured per element on search_and_safety, RockSample[7,8] and hallway:
-/// docs/point-solvers.md, "Time limits"). Under a time limit Extract tries the plans only when
-/// this much is left.
+/// docs/point-solvers.md, "Time limits"), as if four tenths of all (vector, state) pairs were
+/// visited: the reserve a solver keeps for it. Under a time limit Extract tries the plans only
+/// when this much is left, and follows their visited pairs only up to the number the time left
+/// allows (the belief method's graph stands when they are more).
 double PlansSeconds(const ir::Model& m, int64_t vectors);
 
 diag::Expected<core::PolicyGraph> Extract(const ir::Model& m, const core::ValueFunction& vf,
