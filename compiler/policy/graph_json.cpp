@@ -1,5 +1,7 @@
 #include "policy/graph_json.hpp"
 
+#include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 namespace ipomdpc::policy {
@@ -109,9 +111,24 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
         return err("the policy was made for another model: its model_hash " + h.substr(0, 16) +
                    "... is not this model's " + mine.substr(0, 16) + "...");
     }
+    // A JSON integer that fits an int; false for anything else (a float, 1e51 or 2^40 as an index
+    // would be undefined or wrap in nlohmann's get<int>).
+    auto int_of = [](const nlohmann::json& a, int* out) -> bool {
+      if (a.is_number_unsigned()) {
+        const uint64_t u = a.get<uint64_t>();
+        if (u > static_cast<uint64_t>(std::numeric_limits<int>::max())) return false;
+        *out = static_cast<int>(u);
+        return true;
+      }
+      if (!a.is_number_integer()) return false;
+      const int64_t v = a.get<int64_t>();
+      if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) return false;
+      *out = static_cast<int>(v);
+      return true;
+    };
     auto action_of = [&](const nlohmann::json& a, int* out) -> bool {
       if (a.is_number_integer()) {
-        *out = a.get<int>();
+        if (!int_of(a, out)) return false;
       } else if (a.is_string()) {
         auto it = std::find(m.actions.begin(), m.actions.end(), a.get<std::string>());
         if (it == m.actions.end()) return false;
@@ -142,7 +159,8 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
       const auto& nodes = j.at("nodes");
       const int n = static_cast<int>(nodes.size());
       if (n == 0) return err("the policy graph has no nodes");
-      g.start = j.value("start", 0);
+      g.start = 0;
+      if (j.contains("start") && !int_of(j.at("start"), &g.start)) return err("\"start\" is not a node");
       if (g.start < 0 || g.start >= n) return err("\"start\" is not a node");
       bool all_values = true;
       for (int i = 0; i < n; ++i) {
@@ -150,13 +168,15 @@ diag::Expected<PolicyJson> ReadPolicyJson(const std::shared_ptr<const diag::Sour
         int a = 0;
         if (!action_of(node.at("action"), &a)) return err("node " + std::to_string(i) + ": unknown action");
         g.action.push_back(a);
-        auto next = node.at("next").get<std::vector<int>>();
+        const auto& next = node.at("next");
+        if (!next.is_array()) return err("node " + std::to_string(i) + ": \"next\" is not a list of nodes");
         if (static_cast<int>(next.size()) != Z)
           return err("node " + std::to_string(i) + ": \"next\" has " + std::to_string(next.size()) +
                      " entries, the model " + std::to_string(Z) + " observations");
-        for (int x : next) {
-          if (x < 0 || x >= n)
-            return err("node " + std::to_string(i) + ": successor " + std::to_string(x) + " is not a node");
+        for (const auto& e : next) {
+          int x = -1;
+          if (!int_of(e, &x) || x < 0 || x >= n)
+            return err("node " + std::to_string(i) + ": successor " + e.dump() + " is not a node");
           g.next.push_back(x);
         }
         Eigen::VectorXd v;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 #include "policy/pomdp_solve_files.hpp"
 #include "support/models.hpp"
 
@@ -47,6 +50,17 @@ TEST(GraphJson, ActionNamesAndErrors) {
       ReadPolicyJson(
           File("c.json", R"({"format":"ipomdpc-policy-graph","nodes":[{"action":0,"next":[0,5]}]})"), m)
           .ok());
+  // Indices that are not ints (a float, one past int's range) are errors, not conversions (the
+  // fuzzer's finding: nlohmann's get<int> of 2.3e51 is undefined behaviour).
+  for (const auto& [text, says] : std::vector<std::pair<const char*, const char*>>{
+           {R"({"format":"ipomdpc-policy-graph","nodes":[{"action":0,"next":[0,2.5e51]}]})", "successor"},
+           {R"({"format":"ipomdpc-policy-graph","nodes":[{"action":0,"next":[0,0.5]}]})", "successor"},
+           {R"({"format":"ipomdpc-policy-graph","start":1e40,"nodes":[{"action":0,"next":[0,0]}]})", "\"start\""},
+           {R"({"format":"ipomdpc-policy-graph","nodes":[{"action":4294967296,"next":[0,0]}]})", "action"}}) {
+    auto r = ReadPolicyJson(File("e.json", text), m);
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.error().message.find(says), std::string::npos) << r.error().message;
+  }
   auto bad = ReadPolicyJson(File("d.json", "{\n  \"format\": \n}"), m);
   ASSERT_FALSE(bad.ok());
   EXPECT_TRUE(bad.error().loc.valid());
