@@ -39,15 +39,13 @@ for m in $models; do
       out=$(mktemp)
       /usr/bin/time -f "%M" -o "$out.mem" "$SARSOP_POMDPSOL" --timeout "$t" --precision 1e-3 \
         -o "$out.policy" "$m" >"$out" 2>&1 || true
-      # The last row of pomdpsol's progress table: time #trial #backup lbound ubound precision ...
-      python3 - "$out" "$out.mem" "$(basename "$m")" "$t" <<'PY'
-import json, re, sys
-rows = [l.split() for l in open(sys.argv[1]) if re.match(r"^\s*[0-9.]+\s+[0-9]+\s+[0-9]+\s+[-0-9.e+]+\s+[-0-9.e+]+", l)]
-mem = open(sys.argv[2]).read().strip().splitlines()
-r = rows[-1] if rows else None
-print(json.dumps({"model": sys.argv[3], "solver": "SARSOP (pomdpsol)", "timeout": int(sys.argv[4]),
-                  "seconds": float(r[0]) if r else None, "lower": float(r[3]) if r else None,
-                  "upper": float(r[4]) if r else None,
+      read -r secs lower upper < <(python3 "$here/sarsop_last_row.py" "$out")
+      python3 - "$out.mem" "$(basename "$m")" "$t" "$secs" "$lower" "$upper" <<'PY'
+import json, math, sys
+mem = open(sys.argv[1]).read().strip().splitlines()
+num = lambda x: None if math.isnan(float(x)) else float(x)
+print(json.dumps({"model": sys.argv[2], "solver": "SARSOP (pomdpsol)", "timeout": int(sys.argv[3]),
+                  "seconds": num(sys.argv[4]), "lower": num(sys.argv[5]), "upper": num(sys.argv[6]),
                   "peak_rss_mib": int(mem[-1]) / 1024 if mem and mem[-1].isdigit() else None}))
 PY
       rm -f "$out" "$out.mem" "$out.policy"

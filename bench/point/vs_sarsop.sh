@@ -25,13 +25,9 @@ quarter=$(python3 -c "print($T / 4)")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-sarsop_at() {  # MODEL SECONDS -> "lower upper" of pomdpsol's last progress row
+sarsop_at() {  # MODEL SECONDS -> "lower upper" of pomdpsol's last progress row (sarsop_last_row.py)
   "$SARSOP_POMDPSOL" --timeout "$2" --precision 1e-3 -o "$tmp/out.policy" "$1" >"$tmp/sarsop.txt" 2>&1 || true
-  python3 - "$tmp/sarsop.txt" <<'PY'
-import re, sys
-rows = [l.split() for l in open(sys.argv[1]) if re.match(r"^\s*[0-9.]+\s+[0-9]+\s+[0-9]+\s+[-0-9.e+]+\s+[-0-9.e+]+", l)]
-print(f"{float(rows[-1][3]):.6g} {float(rows[-1][4]):.6g}" if rows else "nan nan")
-PY
+  python3 "$here/sarsop_last_row.py" "$tmp/sarsop.txt" | awk '{print $2, $3}'
 }
 
 echo "| model | ours at $quarter s | ours at $T s | SARSOP at $quarter s | SARSOP at $T s | ours at $T >= SARSOP at $T | ours at $quarter >= SARSOP at $T |"
