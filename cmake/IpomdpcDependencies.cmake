@@ -21,3 +21,16 @@ endforeach()
 add_library(ipomdpc_suitesparse INTERFACE)
 target_include_directories(ipomdpc_suitesparse SYSTEM INTERFACE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(ipomdpc_suitesparse INTERFACE ${SUITESPARSE_LIBRARIES})
+
+# MPI (optional: the sweep runner's distributed transport, compiler/sweep/mpi_jobs.cpp). Without
+# it, sweeps run on local threads. IPOMDPC_WITH_MPI=OFF builds without it even when present.
+option(IPOMDPC_WITH_MPI "Distribute sweeps over MPI ranks when MPI is found" ON)
+if(IPOMDPC_WITH_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "ipomdpc: sweeps over MPI (${MPI_C_LIBRARY_VERSION_STRING})")
+  find_program(IPOMDPC_MPIEXEC NAMES ${MPIEXEC_EXECUTABLE} mpiexec mpirun)
+else()
+  message(STATUS "ipomdpc: MPI not found: sweeps run on local threads only (scripts/install-deps installs OpenMPI)")
+endif()

@@ -3,7 +3,7 @@
 # diag/ holds the diagnostics every stage reports through; core/ the types and kernels that solve/
 # and policy/ share. Folders are listed lowest layer first (docs/architecture.md; an include may
 # only point down this list, which scripts/check-layers checks).
-foreach(stage diag ir parse sema core solve policy emit pipeline driver)
+foreach(stage diag ir parse sema core solve policy emit pipeline sweep driver)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()
@@ -25,7 +25,7 @@ if(IPOMDPC_BUILD_TESTS)
   add_library(ipomdpc_headers_standalone OBJECT ${_tus})
   target_compile_options(ipomdpc_headers_standalone PRIVATE -O0)
   target_link_libraries(ipomdpc_headers_standalone PRIVATE
-    ipomdpc_pipeline ipomdpc_solve_controller ipomdpc_emit_alpha ipomdpc_emit_pomdp ipomdpc_lp_exact
+    ipomdpc_pipeline ipomdpc_sweep ipomdpc_solve_controller ipomdpc_emit_alpha ipomdpc_emit_pomdp ipomdpc_lp_exact
     CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt ipomdpc_warnings)
 
   # No include points up the layer order (scripts/check-layers, docs/architecture.md).

@@ -14,11 +14,12 @@ add_executable(ipomdpc
   cmd_simulate.cpp
   cmd_pareto.cpp
   cmd_bounds.cpp
+  cmd_sweep.cpp
 )
 target_include_directories(ipomdpc PRIVATE ${PROJECT_SOURCE_DIR}/compiler)
 target_link_libraries(ipomdpc PRIVATE
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt ipomdpc_warnings
-  ipomdpc_pipeline ipomdpc_emit_pomdp ipomdpc_emit_alpha ipomdpc_solve_point)
+  ipomdpc_pipeline ipomdpc_sweep ipomdpc_emit_pomdp ipomdpc_emit_alpha ipomdpc_solve_point)
 set_target_properties(ipomdpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_executable(ipomdpc::ipomdpc ALIAS ipomdpc)
 

@@ -29,5 +29,6 @@ void AddCompileCommand(CLI::App& app); // cmd_compile.cpp
 void AddSimulateCommand(CLI::App& app); // cmd_simulate.cpp
 void AddParetoCommand(CLI::App& app);   // cmd_pareto.cpp
 void AddBoundsCommand(CLI::App& app);   // cmd_bounds.cpp
+void AddSweepCommand(CLI::App& app);    // cmd_sweep.cpp
 
 }  // namespace ipomdpc::driver

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   AddSimulateCommand(app);
   AddParetoCommand(app);
   AddBoundsCommand(app);
+  AddSweepCommand(app);
   if (argc > 1 && UnknownCommand(app, argv[1])) return kExitUsage;
   try {
     app.parse(argc, argv);
