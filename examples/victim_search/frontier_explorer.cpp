@@ -8,6 +8,10 @@
 
 namespace victim_search {
 
+const char* Name(FrontierChoice c) {
+  return c == FrontierChoice::kLargest ? "largest" : c == FrontierChoice::kNearest ? "nearest" : "utility";
+}
+
 void FrontierExplorer::Reset() {
   path_.clear();
   progress_ = 0;
@@ -33,25 +37,28 @@ bool FrontierExplorer::Plan(const Pose& pose, const std::vector<Occupancy>& map,
     }
     return false;
   };
-  // Score: cluster size, discounted by the straight-line distance to its centroid when
-  // distance_scale > 0, and raised by `stickiness` for the cluster the robot is already heading to.
+  // Score (FrontierChoice): the cluster's size, or its size discounted by the path distance, or
+  // minus the path distance; raised by `stickiness` for the cluster the robot is already heading
+  // to (largest, utility). Ties: the order FindFrontiers returns (largest first).
   std::vector<Frontier> frontiers = FindFrontiers(geo_, explored, map, config_.min_frontier_cells);
+  DistanceField from_here;
+  if (config_.choice != FrontierChoice::kLargest) from_here = Dijkstra(geo_, blocked_, here);
   std::vector<std::pair<double, size_t>> order;
   for (size_t k = 0; k < frontiers.size(); ++k) {
     const Frontier& f = frontiers[k];
-    double cx = 0, cy = 0;
     bool current = false;
+    double d = std::numeric_limits<double>::infinity();
     for (int c : f.cells) {
-      const Vec2 p = geo_.Center(c);
-      cx += p.x;
-      cy += p.y;
       current = current || (previous_goal_ >= 0 && near(c, previous_goal_, 1.5));
+      if (config_.choice != FrontierChoice::kLargest && !blocked_[c] && !given_up(c))
+        d = std::min(d, from_here.dist[c]);
     }
-    cx /= f.cells.size();
-    cy /= f.cells.size();
     double score = static_cast<double>(f.cells.size());
-    if (config_.distance_scale > 0)
-      score /= 1.0 + std::hypot(cx - pose.x, cy - pose.y) / config_.distance_scale;
+    if (config_.choice == FrontierChoice::kNearest) {
+      order.push_back({d, k});  // ascending distance
+      continue;
+    }
+    if (config_.choice == FrontierChoice::kUtility) score /= 1.0 + d / config_.distance_scale;
     if (current) score *= config_.stickiness;
     order.push_back({-score, k});
   }

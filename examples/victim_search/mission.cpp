@@ -151,7 +151,7 @@ void Mission::set_combined(CombinedPolicy* combined) {
 MissionResult RunMission(const MissionConfig& config, OperatorKind kind, Policy& policy, uint64_t seed,
                          const DecisionHook& hook, SafetyPolicy* safety, CombinedPolicy* combined) {
   const World world = GenerateWorld(config.world, seed);
-  std::unique_ptr<Operator> op = MakeOperator(kind, world, config.robot, DeriveSeed(seed, 0x0e));
+  std::unique_ptr<Operator> op = MakeOperator(kind, world, config.robot, DeriveSeed(seed, 0x0e), config.operators);
   Mission mission(config, world, *op, policy);
   mission.set_hook(hook);
   mission.set_safety(safety);

@@ -32,9 +32,10 @@ struct MissionConfig {
   HumanActionEstimatorConfig human;
   TaskStateConfig task;
   SafetyConfig safety;
+  OperatorConfig operators;
   double dt = 0.2;               // control tick, seconds (sensors, operator, motion)
-  double decision_period = 1.0;  // Algorithm 1 runs every this many seconds
-  double mission_time = 600.0;   // seconds
+  double decision_period = 1.0;  // Algorithm 1 runs every this many seconds (the model's step)
+  double mission_time = 600.0;   // seconds: the paper's 10-minute runs
   bool record_trajectory = false;
 };
 

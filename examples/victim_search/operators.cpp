@@ -126,7 +126,7 @@ DriveCommand IntermediateOperator::Command(const OperatorView& view) {
 }
 
 std::unique_ptr<Operator> MakeOperator(OperatorKind kind, const World& world, const RobotConfig& robot,
-                                       uint64_t seed) {
+                                       uint64_t seed, const OperatorConfig& config) {
   switch (kind) {
     case OperatorKind::kNovice:
       return std::make_unique<NoviceOperator>(robot, DeriveSeed(seed, 1));
@@ -135,7 +135,7 @@ std::unique_ptr<Operator> MakeOperator(OperatorKind kind, const World& world, co
     case OperatorKind::kIntermediate:
       break;
   }
-  return std::make_unique<IntermediateOperator>(world, robot, seed);
+  return std::make_unique<IntermediateOperator>(world, robot, seed, config.block_min, config.block_max);
 }
 
 }  // namespace victim_search

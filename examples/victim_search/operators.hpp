@@ -2,7 +2,7 @@
 // The simulated operators (joystick commands at every tick), the paper's three profiles:
 // novice: drives in random directions; expert: knows where the victims are and visits them in an
 // efficient order along shortest paths; intermediate: novice half of the time, expert the other
-// half (alternating blocks of 60-120 s).
+// half (alternating blocks of 60-120 s by default, OperatorConfig).
 
 #include <memory>
 #include <string>
@@ -17,6 +17,15 @@
 namespace victim_search {
 
 enum class OperatorKind { kNovice = 0, kIntermediate = 1, kExpert = 2 };
+
+/// The operators' own choices (docs/victim_search.md, "What is simulated").
+struct OperatorConfig {
+  /// The intermediate's novice and expert blocks last uniformly [block_min, block_max] seconds:
+  /// "half of the time" each in the paper, over blocks long enough for either way of searching to
+  /// show (a few of the novice's 2-6 s headings, a leg or two of the expert's tour).
+  double block_min = 60;
+  double block_max = 120;
+};
 inline const char* Name(OperatorKind k) {
   return k == OperatorKind::kNovice ? "novice" : k == OperatorKind::kIntermediate ? "intermediate" : "expert";
 }
@@ -115,7 +124,7 @@ class OraclePolicy final : public Policy {
 };
 
 std::unique_ptr<Operator> MakeOperator(OperatorKind kind, const World& world, const RobotConfig& robot,
-                                       uint64_t seed);
+                                       uint64_t seed, const OperatorConfig& config = {});
 
 /// An open visiting order from `start` over the points with pairwise distances `d` (row-major,
 /// n x n) and start distances `from_start`: nearest neighbour, then 2-opt until no improvement.
