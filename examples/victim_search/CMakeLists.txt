@@ -133,9 +133,15 @@ foreach(name IN LISTS _vs_names)
   add_dependencies(victim_search_policies victim_search_policy_${name})
 endforeach()
 
+# The experiment over a grid of simulator choices (--sweep, sweep_study.hpp) and the cost sweep
+# (--sweep-cost) run their missions as jobs of the sweep runner (compiler/sweep/runner.hpp): local
+# threads, or MPI ranks under mpirun when the runner was built with MPI.
+add_library(victim_search_sweep STATIC sweep_study.cpp)
+target_link_libraries(victim_search_sweep PUBLIC victim_search_policies ipomdpc_sweep_runner PRIVATE ipomdpc_warnings)
+
 # ---- Programs --------------------------------------------------------------------------------
 add_executable(victim_search_experiment experiment_main.cpp)
-target_link_libraries(victim_search_experiment PRIVATE victim_search_policies CLI11::CLI11 ipomdpc_warnings)
+target_link_libraries(victim_search_experiment PRIVATE victim_search_sweep CLI11::CLI11 ipomdpc_warnings)
 set_target_properties(victim_search_experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(victim_search_drive drive_main.cpp)
@@ -144,6 +150,19 @@ set_target_properties(victim_search_drive PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(victim_search_test SOURCES victim_search_test.cpp LIBS victim_search_sim)
+  ipomdpc_add_test(victim_search_sweep_test SOURCES victim_search_sweep_test.cpp LIBS victim_search_sweep)
+  # A bad --sweep spec: a clear error and the usage status 2, before any mission runs.
+  foreach(_vs_bad "bogus=1,2|unknown sweep name 'bogus'" "frontier=closest|frontier=closest: expected largest, nearest or utility")
+    string(REPLACE "|" ";" _vs_bad "${_vs_bad}")
+    list(GET _vs_bad 0 _vs_spec)
+    list(GET _vs_bad 1 _vs_message)
+    string(REGEX REPLACE "[^a-z]" "_" _vs_id "${_vs_spec}")
+    add_test(NAME victim_search_sweep_bad_spec_${_vs_id}
+             COMMAND sh -c "\"$0\" --sweep \"$1\" --out \"$2\" -q; echo \"exit status $?\""
+                     $<TARGET_FILE:victim_search_experiment> ${_vs_spec} ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_spec)
+    set_tests_properties(victim_search_sweep_bad_spec_${_vs_id} PROPERTIES
+      PASS_REGULAR_EXPRESSION "error: --sweep ${_vs_message}.*exit status 2")
+  endforeach()
   ipomdpc_add_test(victim_search_policy_test SOURCES victim_search_policy_test.cpp
                    LIBS victim_search_policies victim_search_policy_paper)
   # The terminal mode, scripted: turning on the spot (a = turn left, then 4 ticks of nothing,

@@ -16,6 +16,7 @@
 #include "policy_registry.hpp"
 #include "report.hpp"
 #include "safety.hpp"
+#include "sweep_study.hpp"
 
 using namespace victim_search;
 
@@ -28,6 +29,10 @@ int main(int argc, char** argv) {
   bool no_plots = false, list = false, quiet = false, calibrate = false, sweep = false, safety = false,
        combined = false;
   int picture_operator = 0, picture_run = 0;
+  std::vector<std::string> sweep_specs;
+  std::string map_axes;
+  double alpha = 0.05;
+  bool fresh = false;
   config.threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
   app.add_option("--runs", config.runs, "Monte Carlo runs per operator and condition")
       ->check(CLI::Range(2, 100000));
@@ -56,6 +61,18 @@ int main(int argc, char** argv) {
   app.add_flag("--combined", combined,
                "also run both initiatives from one policy (models/search_and_safety.ipomdp, compiled at build "
                "time) as one more condition, beside the two separate policies (implies --safety)");
+  std::string sweep_help = "a grid of simulator choices, repeatable: name=v1,v2,... or name=lo:hi:n; every cell runs "
+                           "the experiment (3 operators x teleoperation/mixed-initiative x --runs) and tests the paper's "
+                           "three findings (sweep_cells.csv, map_*.png; docs/victim_search.md). Names:";
+  for (const SweepName& n : SweepNames()) sweep_help += fmt::format("\n  {:<16} {}", n.name, n.what);
+  app.add_option("--sweep", sweep_specs, sweep_help);
+  app.add_option("--map", map_axes, "--sweep: the two names on the maps' axes 'x,y' (default the first two); the "
+                                    "other names are panels");
+  app.add_option("--alpha", alpha, "--sweep: family-wise significance level per finding (Holm-Bonferroni)")
+      ->check(CLI::Range(1e-12, 0.5));
+  app.add_flag("--fresh", fresh,
+               "--sweep, --sweep-cost: discard the output folder's journal (sweep_journal.jsonl) instead of resuming "
+               "from it");
   app.add_flag("--list-policies", list, "list the compiled policies and exit");
   app.add_flag("-q,--quiet", quiet, "no progress on stderr");
   app.add_flag("--calibrate", calibrate,
@@ -72,6 +89,31 @@ int main(int argc, char** argv) {
     return 0;
   }
   config.conditions.push_back({"teleoperation", [] { return std::make_unique<AlwaysFollow>(); }});
+  if (!sweep_specs.empty()) {
+    if (sweep || calibrate || safety || combined || !compare.empty()) {
+      fmt::print(stderr, "victim_search_experiment: error: --sweep runs teleoperation and mixed-initiative alone "
+                         "(not with --sweep-cost, --calibrate, --safety, --combined or --compare)\n");
+      return 2;
+    }
+    const PolicyChoice* p = FindPolicy(policy_name);
+    if (!p) {
+      fmt::print(stderr, "victim_search_experiment: error: no compiled policy '{}' (see --list-policies)\n",
+                 policy_name);
+      return 2;
+    }
+    config.conditions.push_back({"mixed-initiative", p->make});
+    SweepCommand command;
+    command.specs = sweep_specs;
+    command.base = config;
+    command.policy = policy_name;
+    command.out_dir = out_dir == "build/victim_search_results" ? "build/victim_search_cells" : out_dir;
+    command.map = map_axes;
+    command.alpha = alpha;
+    command.fresh = fresh;
+    command.plots = !no_plots;
+    command.quiet = quiet;
+    return RunSweepCommand(command);
+  }
   if (calibrate) {
     // Teleoperation shows what each operator mode does; autonomy shows what seizing does.
     config.conditions.push_back({"autonomy", [] { return std::make_unique<AlwaysSeize>(); }});
@@ -164,11 +206,44 @@ int main(int argc, char** argv) {
   }
   if (picture_run >= config.runs) picture_run = 0;
 
-  std::filesystem::create_directories(out_dir);
-  if (!quiet)
-    fmt::print(stderr, "running {} missions on {} threads...\n", 3 * config.conditions.size() * config.runs,
-               config.threads);
-  const ExperimentResults results = RunExperiment(config);
+  ExperimentResults results;
+  if (sweep) {
+    // The cost sweep's missions are jobs of the sweep runner (one experiment whose conditions are
+    // the cost policies), journalled in the output folder: mpirun spreads them over ranks, and a
+    // killed run resumes. Only the root process writes the outputs.
+    const std::string journal = out_dir + "/sweep_journal.jsonl";
+    if (LauncherRank() == 0) {
+      std::filesystem::create_directories(out_dir);
+      if (fresh) std::filesystem::remove(journal);
+    }
+    ipomdpc::sweep::RunOptions options;
+    options.threads = config.threads;
+    options.journal = journal;
+    options.fingerprint = SweepFingerprint("--sweep-cost", {}, config, names);
+    options.progress = !quiet;
+    options.should_stop = StopOnSignal();
+    auto run = RunCells({config}, {""}, options);
+    if (!run) {
+      fmt::print(stderr, "victim_search_experiment: error: {}\n", run.error().message);
+      fmt::print(stderr, "victim_search_experiment: note: --fresh discards the journal and starts again\n");
+      return 2;
+    }
+    if (!run->report.root) return 0;
+    if (run->report.stopped) {
+      fmt::print(stderr, "victim_search_experiment: interrupted; {} keeps the finished missions and the same command "
+                         "resumes\n", journal);
+      return 130;
+    }
+    for (const std::string& f : run->failures) fmt::print(stderr, "victim_search_experiment: job failed: {}\n", f);
+    if (!run->complete[0]) return 1;
+    results = std::move(run->results[0]);
+  } else {
+    std::filesystem::create_directories(out_dir);
+    if (!quiet)
+      fmt::print(stderr, "running {} missions on {} threads...\n", 3 * config.conditions.size() * config.runs,
+                 config.threads);
+    results = RunExperiment(config);
+  }
   const std::vector<OperatorTest> tests = TestVictimsFound(config, results);
   std::string table = FormatTable(config, results, tests);
   if (safety || combined) {
@@ -203,7 +278,7 @@ int main(int argc, char** argv) {
     const uint64_t seed = RunSeed(config.seed, picture_run);
     const World world = GenerateWorld(m.world, seed);
     const OperatorKind kind = config.operators[picture_operator];
-    std::unique_ptr<Operator> op = MakeOperator(kind, world, m.robot, DeriveSeed(seed, 0x0e));
+    std::unique_ptr<Operator> op = MakeOperator(kind, world, m.robot, DeriveSeed(seed, 0x0e), m.operators);
     std::unique_ptr<Policy> policy = config.conditions[1].make_policy();
     Mission mission(m, world, *op, *policy);
     while (mission.Step()) {

@@ -10,6 +10,7 @@
 #include "estimators.hpp"
 #include "experiment.hpp"
 #include "frontier.hpp"
+#include "frontier_explorer.hpp"
 #include "mission.hpp"
 #include "operators.hpp"
 #include "path_planner.hpp"
@@ -222,6 +223,34 @@ TEST(Frontier, ClustersOfTheExploredBoundary) {
   map[geo.Index(2, 1)] = Occupancy::kOccupied;  // an obstacle is not unexplored space
   EXPECT_FALSE(IsFrontierCell(geo, seen, map, geo.Index(1, 1)));
   EXPECT_EQ(FindFrontiers(geo, seen, map, 1).size(), 2u);  // (1,0) and (1,2) are not 8-adjacent
+}
+
+TEST(Frontier, ChoiceLargestNearestUtility) {
+  // A 30 m x 10 m open floor, all seen but two pockets: a small one 1 m from the robot (a 2x2
+  // cell hole: a frontier of 8 cells) and a large one about 20.5 m away (6x6: 24 cells).
+  GridGeometry geo{60, 20, 0.5};
+  std::vector<uint8_t> seen(geo.size(), 1);
+  const std::vector<Occupancy> map(geo.size(), Occupancy::kFree);
+  for (int y = 9; y <= 10; ++y)
+    for (int x = 7; x <= 8; ++x) seen[geo.Index(x, y)] = 0;
+  for (int y = 7; y <= 12; ++y)
+    for (int x = 46; x <= 51; ++x) seen[geo.Index(x, y)] = 0;
+  ASSERT_EQ(FindFrontiers(geo, seen, map, 4).size(), 2u);
+  const Pose pose{2.0, 5.0, 0.0};
+  const auto goal_x = [&](FrontierChoice choice, double scale) {
+    ExplorerConfig config;
+    config.choice = choice;
+    config.distance_scale = scale;
+    FrontierExplorer explorer(geo, config, RobotConfig{});
+    explorer.Command(pose, map, seen, 0.0);
+    return explorer.goal() < 0 ? -1 : geo.CellX(explorer.goal());
+  };
+  EXPECT_GE(goal_x(FrontierChoice::kLargest, 10), 45);  // 24 cells
+  EXPECT_LE(goal_x(FrontierChoice::kNearest, 10), 9);   // 1 m
+  // utility = cells / (1 + d / scale): 10 m gives 8 / 1.1 = 7.3 near, 24 / 3.05 = 7.9 far;
+  // 2 m gives 8 / 1.5 = 5.3 near, 24 / 11.3 = 2.1 far.
+  EXPECT_GE(goal_x(FrontierChoice::kUtility, 10), 45);
+  EXPECT_LE(goal_x(FrontierChoice::kUtility, 2), 9);
 }
 
 TEST(Estimators, ExplorationLevel) {
