@@ -35,7 +35,7 @@ struct MissionConfig {
   OperatorConfig operators;
   double dt = 0.2;               // control tick, seconds (sensors, operator, motion)
   double decision_period = 1.0;  // Algorithm 1 runs every this many seconds (the model's step)
-  double mission_time = 600.0;   // seconds: the paper's 10-minute runs
+  double mission_time = 600.0;   // seconds (the paper does not state it; docs/victim_search.md)
   bool record_trajectory = false;
 };
 
