@@ -3,6 +3,10 @@
 // Open MPI spins a core that rank 0's own worker threads need), answers each with the next job
 // index or -1 (no more), and records the result each request carries. MPI is called from the
 // main thread only (MPI_THREAD_FUNNELED).
+//
+// Every call goes through the profiling names (PMPI_*), which every MPI library defines: Ipopt's
+// sequential MUMPS (libmumps_seq) exports dummy MPI_Init, MPI_Comm_rank and MPI_Finalize, and
+// when the loader meets it before libmpi every rank would be told it is rank 0.
 
 #include <mpi.h>
 
@@ -24,23 +28,23 @@ constexpr int kTagJob = 2;      // 0 -> worker: int64 job index, -1: stop
 
 void EnsureInitialized() {
   int initialized = 0;
-  MPI_Initialized(&initialized);
+  PMPI_Initialized(&initialized);
   if (initialized) return;
   int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  PMPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   std::atexit([] {
     int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (!finalized) MPI_Finalize();
+    PMPI_Finalized(&finalized);
+    if (!finalized) PMPI_Finalize();
   });
 }
 
 void Worker(Shared& shared) {
   std::string result;
   for (;;) {
-    MPI_Send(result.data(), static_cast<int>(result.size()), MPI_CHAR, 0, kTagRequest, MPI_COMM_WORLD);
+    PMPI_Send(result.data(), static_cast<int>(result.size()), MPI_CHAR, 0, kTagRequest, MPI_COMM_WORLD);
     int64_t index = -1;
-    MPI_Recv(&index, 1, MPI_INT64_T, 0, kTagJob, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    PMPI_Recv(&index, 1, MPI_INT64_T, 0, kTagJob, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (index < 0 || static_cast<size_t>(index) >= shared.keys.size()) return;
     const size_t i = static_cast<size_t>(index);
     const Outcome o = shared.RunOne(i);
@@ -59,15 +63,15 @@ void Dispatcher(Shared& shared, int ranks, int threads) {
   while (active > 0) {
     int flag = 0;
     MPI_Status status;
-    MPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &status);
+    PMPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &status);
     if (!flag) {
       std::this_thread::sleep_for(std::chrono::microseconds(500));
       continue;
     }
     int count = 0;
-    MPI_Get_count(&status, MPI_CHAR, &count);
+    PMPI_Get_count(&status, MPI_CHAR, &count);
     buf.assign(static_cast<size_t>(count), '\0');
-    MPI_Recv(buf.data(), count, MPI_CHAR, status.MPI_SOURCE, kTagRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    PMPI_Recv(buf.data(), count, MPI_CHAR, status.MPI_SOURCE, kTagRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (!buf.empty()) {
       size_t index = 0;
       std::string key;
@@ -77,7 +81,7 @@ void Dispatcher(Shared& shared, int ranks, int threads) {
     }
     const std::optional<size_t> next = shared.open_error.empty() ? shared.Take() : std::nullopt;
     const int64_t reply = next ? static_cast<int64_t>(*next) : -1;
-    MPI_Send(&reply, 1, MPI_INT64_T, status.MPI_SOURCE, kTagJob, MPI_COMM_WORLD);
+    PMPI_Send(&reply, 1, MPI_INT64_T, status.MPI_SOURCE, kTagJob, MPI_COMM_WORLD);
     if (reply < 0) --active;
   }
   for (std::thread& t : pool) t.join();
@@ -88,8 +92,8 @@ void Dispatcher(Shared& shared, int ranks, int threads) {
 bool RunOverMpi(Shared& shared, int threads) {
   EnsureInitialized();
   int rank = 0, ranks = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  PMPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  PMPI_Comm_size(MPI_COMM_WORLD, &ranks);
   shared.report.ranks = ranks;
   if (rank != 0) {
     shared.report.root = false;

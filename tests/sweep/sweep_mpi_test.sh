@@ -10,7 +10,11 @@ rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "sweep_mpi_test: FAIL: $*" >&2; exit 1; }
 # In containers Open MPI's shared-memory single copy (CMA) may be refused (ptrace scope).
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
-mpi=("$mpiexec" -np 2)
+# Under AddressSanitizer (scripts/sanitize) the ranks do not check for leaks: Open MPI leaves
+# about 120 kB in its own libraries and plugins at MPI_Finalize (reported from unloaded plugins,
+# so no suppression can name them). The single-process runs here, the runner's unit tests and
+# every other test still check ours.
+mpi=(env "ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0" "$mpiexec" -np 2)
 [ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
 mpi+=(--oversubscribe)
 # 12 points of about 0.1-0.3 s each (the simulation dominates).
