@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `ipomdpc sweep` from the command line: each point's certified value is what `ipomdpc solve`
 # finds for the same -D values on its own; a bad point is a row with its error (exit 1) and the
-# others run; a rerun resumes from the journal (nothing run again) to the same bytes; a journal of
+# others run; any number of threads gives the same bytes; a rerun resumes from the journal (nothing run again) to the same bytes; a journal of
 # another sweep is refused. Usage: sweep_cli_test.sh IPOMDPC SOURCE_DIR WORK_DIR
 set -euo pipefail
 ipomdpc=$1 src=$2 work=$3
@@ -11,7 +11,7 @@ fail() { echo "sweep_cli_test: FAIL: $*" >&2; exit 1; }
 
 # Two good values of persist, one out of its declared range [0, 1].
 set +e
-"$ipomdpc" sweep "$model" -D persist=0.6,1.5,0.85 -D victim_reward=5,10 -D levels=6 --runs 500 --out a -q --no-plots 2>err.txt
+"$ipomdpc" sweep "$model" -D persist=0.6,1.5,0.85 -D victim_reward=5,10 -D levels=6 --runs 500 --out a -j 1 -q --no-plots 2>err.txt
 status=$?
 set -e
 [ "$status" -eq 1 ] || fail "a failed point should give exit 1, got $status"
@@ -39,6 +39,11 @@ set +e
 set -e
 grep -q "6 resumed from the journal, 0 run" err2.txt || fail "the rerun ran points again: $(cat err2.txt)"
 cmp first.csv a/sweep.csv || fail "the resumed sweep.csv differs"
+# Three threads at once: the same bytes (results land in their point's slot).
+set +e
+"$ipomdpc" sweep "$model" -D persist=0.6,1.5,0.85 -D victim_reward=5,10 -D levels=6 --runs 500 --out c -j 3 -q --no-plots 2>/dev/null
+set -e
+cmp first.csv c/sweep.csv || fail "-j 3 and -j 1 differ"
 # Another grid in the same folder: refused, the journal untouched.
 set +e
 "$ipomdpc" sweep "$model" -D persist=0.6,0.7 --out a -q --no-plots 2>err3.txt
