@@ -72,6 +72,11 @@ IPOMDPC_KW(or_, "or");
 IPOMDPC_KW(not_, "not");
 IPOMDPC_KW(true_, "true");
 IPOMDPC_KW(false_, "false");
+// Words with a meaning only inside a planner model (`model m plans { ... }`): not reserved, so
+// they stay usable as names everywhere else.
+IPOMDPC_KW(plans, "plans");
+IPOMDPC_KW(rationality, "rationality");
+IPOMDPC_KW(assume, "assume");
 #undef IPOMDPC_KW
 
 struct keyword
@@ -210,12 +215,24 @@ struct factor_label : seq<kw_label, req_string> {};
 struct state_decl : seq<kw_state, req_name, req_colon_type, req_factor_type, opt<factor_label>> {};
 
 // agent name { actions a, b  model m [prior p] <definition> ... }
+// A model that plans instead of a table (an intentional model, docs/language.md section 4):
+//   model m [prior p] plans { reward <definition>  rationality <expr>  assume <agent> <dist>
+//                             discount <expr>  observe a, b }
 struct actions_decl : seq<kw_actions, list<req_value_decl, comma>> {};
+struct req_lbrace : seq<lbrace> {};
 struct model_prior : seq<kw_prior, req_expr> {};
-struct human_model : seq<kw_model, req_name, opt<model_prior>, req_definition> {};
+struct planner_reward : seq<kw_reward, req_definition> {};
+struct planner_rationality : seq<kw_rationality, req_expr> {};
+struct planner_assume : seq<kw_assume, req_name, req_dist> {};
+struct planner_discount : seq<kw_discount, req_expr> {};
+struct planner_observe : seq<kw_observe, list<name_tok, comma>> {};
+struct planner_item
+    : sor<planner_reward, planner_rationality, planner_assume, planner_discount, planner_observe> {};
+struct req_planner_end : seq<rbrace> {};
+struct planner : seq<kw_plans, req_lbrace, star<planner_item>, req_planner_end> {};
+struct human_model : seq<kw_model, req_name, opt<model_prior>, sor<planner, req_definition>> {};
 struct agent_item : sor<actions_decl, human_model> {};
 struct req_agent_end : seq<rbrace> {};
-struct req_lbrace : seq<lbrace> {};
 struct agent_decl : seq<kw_agent, req_name, req_lbrace, star<agent_item>, req_agent_end> {};
 
 struct transition_decl : seq<kw_transition, req_name, req_definition> {};
@@ -257,7 +274,8 @@ IPOMDPC_ERR(req_arrow, "expected '->'");
 IPOMDPC_ERR(req_body, "expected a distribution or a '{' block of cases after '->'");
 IPOMDPC_ERR(req_condition, "expected a condition");
 IPOMDPC_ERR(req_rule_end, "expected 'when', 'otherwise' or '}'");
-IPOMDPC_ERR(req_definition, "expected '{' with 'when'/'otherwise' cases, or '=' and a distribution");
+IPOMDPC_ERR(req_definition,
+            "expected '{' with 'when'/'otherwise' cases, or '=' and a distribution (or, for a model, 'plans')");
 IPOMDPC_ERR(req_name, "expected a name");
 IPOMDPC_ERR(req_equals, "expected '='");
 IPOMDPC_ERR(req_string, "expected a string in double quotes");
@@ -269,6 +287,7 @@ IPOMDPC_ERR(req_dotdot, "expected '..' in an integer range such as 0..9");
 IPOMDPC_ERR(req_factor_type, "expected a type: 'bool', an integer range such as 0..9, or '{a, b, ...}'");
 IPOMDPC_ERR(req_colon_type, "expected ':' and a type");
 IPOMDPC_ERR(req_agent_end, "expected 'actions', 'model' or '}'");
+IPOMDPC_ERR(req_planner_end, "expected 'reward', 'rationality', 'assume', 'discount', 'observe' or '}'");
 IPOMDPC_ERR(req_lbrace, "expected '{'");
 IPOMDPC_ERR(req_observed, "expected the names of observed factors, or 'name of factor'");
 IPOMDPC_ERR(req_declaration_or_end,

@@ -253,6 +253,7 @@ CExpr ExprCompiler::CompileName(const ast::Expr& e, Ctx ctx, const Type* hint) {
     return x;
   }
   if (!s_.program.robot_name.empty() && e.name == s_.program.robot_name) {
+    if (s_.robot_action_forbidden) Fail(e.loc, s_.robot_action_forbidden);
     CheckCtxState(e, ctx);
     CExpr x;
     x.op = CExpr::kAction;

@@ -56,6 +56,9 @@ struct Scope {
   std::map<std::string, Param> params;
   std::map<std::string, Let> lets;
   int robot_set = -1;  ///< the enumeration set of the robot's actions
+  /// Set while compiling what may not read the robot's action (a planner's reward: the human
+  /// plans with the robot's action fixed by `assume`): the reason, for the error.
+  const char* robot_action_forbidden = nullptr;
 
   /// A state component (not the latent model) by name, or -1.
   int ComponentByName(const std::string& name) const;

@@ -1,6 +1,7 @@
 // Lowering: sema::Program -> ir::Model, by evaluating every rule at every interactive state.
 
 #include "sema/lower.hpp"
+#include "sema/planner.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -352,6 +353,16 @@ class Lowerer {
     acc.Reset(comp.size());
     if (comp.kind == Component::kHumanAction) {
       int m = p_.model_comp >= 0 ? env.cur[p_.model_comp] : 0;
+      if (m < static_cast<int>(p_.planners.size()) && p_.planners[m] && !p_.planners[m]->policy.empty()) {
+        // A planner's policy, solved before lowering (sema/planner.hpp).
+        int x = 0;
+        for (size_t k = 0; k < p_.comps.size(); ++k) x += env.cur[k] * stride_[k];
+        const double* row = p_.planners[m]->policy.data() + static_cast<size_t>(x) * comp.size();
+        for (int a = 0; a < comp.size(); ++a)
+          if (row[a] > 0.0) acc.Add(a, row[a]);
+        acc.Take(out);
+        return;
+      }
       std::string origin = "model '" + p_.model_names[m] + "' of '" + p_.human_name + "'";
       Where w{Where::kTransition, &origin, &env};
       EvalDist(p_.policies[m], env, comp, acc, w);
@@ -481,6 +492,19 @@ class Lowerer {
       for (size_t j = 0; j < p_.model_names.size(); ++j)
         line += (j ? ", " : "") + p_.model_names[j] + " (prior " + Num(p_.model_priors[j]) + ")";
       st.notes.push_back(line);
+      // The nesting: each planner's own problem (level 0) and how it was solved.
+      for (size_t j = 0; j < p_.planners.size(); ++j) {
+        if (!p_.planners[j]) continue;
+        const PlannerModel& pm = *p_.planners[j];
+        std::string assume;
+        for (size_t r = 0; r < pm.assume.size(); ++r)
+          if (pm.assume[r] > 0) assume += (assume.empty() ? "" : ", ") + p_.robot_actions[r] + ": " + Num(pm.assume[r]);
+        st.notes.push_back("model '" + p_.model_names[j] + "' plans (level 0): a fully observed MDP of " +
+                           std::to_string(pm.task_states) + " states x " + std::to_string(h.size()) +
+                           " actions, discount " + Num(pm.discount) + ", assuming " + p_.robot_name + " {" + assume +
+                           "}; value iteration, " + std::to_string(pm.iterations) + " sweeps (last change " +
+                           Num(pm.residual) + "); P(a'|s) = softmax(" + Num(pm.rationality) + " * Q)");
+      }
     }
     std::string sp, constants;
     for (size_t c = 0; c < p_.comps.size(); ++c) {
@@ -606,6 +630,7 @@ diag::Expected<ir::Model> Lower(const ast::File& file, const LowerOptions& opts,
   // Estimated from the declared sizes before anything is allocated.
   if (auto too_big = CheckModelSize(*program, opts.max_memory)) return std::move(*too_big);
   NameRangeValues(*program);
+  if (auto error = PlanHumanModels(*program)) return std::move(*error);
   auto model = LowerProgram(*program, sink);
   if (!model) return model;
   if (auto error = ir::FirstValidationError(*model, opts.validate, sink, DeclarationOf(*program)))

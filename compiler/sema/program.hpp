@@ -124,6 +124,23 @@ struct RewardTerm {
   CBody body;
 };
 
+/// A model that plans (`model m plans { ... }`, an intentional model): the human's own problem,
+/// a fully observed MDP over the task state with the robot's action as the human assumes it,
+/// solved while lowering (sema/planner.hpp). Its policy is P(a_H' | s) proportional to
+/// exp(rationality * Q_H(s, a_H')).
+struct PlannerModel {
+  ast::Location loc;
+  std::vector<RewardTerm> rewards;  ///< the human's own reward (never reads the robot's action)
+  double rationality = 1.0;         ///< the softmax's inverse temperature (0: uniform)
+  double discount = 0.95;           ///< the human's discount (below 1)
+  std::vector<double> assume;       ///< P(robot action) as the human assumes it, per robot action
+  /// Filled by PlanHumanModels: P(a_H' | IS state), row-major (IS states x human actions).
+  std::vector<double> policy;
+  int task_states = 0;   ///< states of the human's MDP (IS states of this model, one human action)
+  int iterations = 0;    ///< value-iteration sweeps
+  double residual = 0;   ///< the last sweep's max change of V_H
+};
+
 struct Program {
   std::string name;
   std::shared_ptr<const diag::SourceFile> source;
@@ -140,6 +157,9 @@ struct Program {
   std::vector<Origin> transition_origin;
   /// The human's models: one policy P(a_H' | s, a_H) each, with its prior.
   std::vector<CBody> policies;
+  /// Per model: set for a planner (its entry in `policies` is then a uniform placeholder until
+  /// PlanHumanModels fills PlannerModel::policy, which lowering uses instead).
+  std::vector<std::optional<PlannerModel>> planners;
   std::vector<std::string> model_names;
   std::vector<double> model_priors;
   std::vector<ObsComponent> observations;

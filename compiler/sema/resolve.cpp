@@ -293,7 +293,17 @@ class Resolver {
     int with_prior = 0;
     for (const auto& m : human_->models) {
       p_.model_names.push_back(m.name.text);
-      p_.policies.push_back(compiler_.CompileBody(m.policy, Ctx::kDynamics, p_.human_comp, false));
+      if (m.planner) {
+        CBody placeholder;  // replaced by the planner's policy when lowering (PlannerModel::policy)
+        placeholder.loc = m.loc;
+        placeholder.dist.kind = CDist::kUniform;
+        placeholder.dist.loc = m.loc;
+        p_.policies.push_back(std::move(placeholder));
+        p_.planners.push_back(ResolvePlanner(m));
+      } else {
+        p_.policies.push_back(compiler_.CompileBody(m.policy, Ctx::kDynamics, p_.human_comp, false));
+        p_.planners.push_back(std::nullopt);
+      }
       if (m.prior) {
         ++with_prior;
         double pr = ConstNumber(*m.prior, "a prior");
@@ -317,6 +327,90 @@ class Resolver {
         Fail(human_->models[0].prior->loc, "the priors of the models of '" + human_->name.text + "' sum to " +
                                                ir::FormatDouble(sum) + ", not 1");
     }
+  }
+
+  // `model m plans { ... }`: the human's own reward, rationality, discount and assumption about
+  // the robot. What it observes: the whole state (a partial view is not built yet).
+  PlannerModel ResolvePlanner(const ast::AgentModel& m) {
+    const ast::Planner& a = *m.planner;
+    PlannerModel pm;
+    pm.loc = m.loc;
+    const std::string who = "planner model '" + m.name.text + "'";
+    for (const auto& o : a.observes) {
+      const int c = scope_.ComponentByName(o.text);
+      if (c < 0 || p_.comps[c].kind != Component::kFactor)
+        FailUnknown(o, "state factor", scope_.ComponentNames());
+    }
+    if (!a.observes.empty())
+      Fail(a.observe_loc, "a planner that sees only part of the state is not supported yet (its policy graph "
+                          "would join the interactive state); omit 'observe' for a planner that sees the whole state");
+    if (!a.reward) Fail(m.name.loc, who + " has no 'reward': a planner needs its own reward");
+    {
+      const std::string why = "the reward of " + who + " reads '" + p_.robot_name +
+                              "': the human plans with the robot's action fixed by 'assume', so its reward may "
+                              "read the state and its own action only";
+      scope_.robot_action_forbidden = why.c_str();
+      RewardTerm t;
+      t.name = "reward of " + who;
+      t.loc = a.reward_loc;
+      t.body = compiler_.CompileBody(*a.reward, Ctx::kReward, -1, true);
+      scope_.robot_action_forbidden = nullptr;
+      pm.rewards.push_back(std::move(t));
+    }
+    if (!a.rationality) Fail(m.name.loc, who + " has no 'rationality' (the softmax's inverse temperature, >= 0)");
+    pm.rationality = ConstNumber(*a.rationality, "the rationality");
+    if (!(pm.rationality >= 0.0) || !std::isfinite(pm.rationality))
+      Fail(a.rationality->loc, "the rationality " + ir::FormatDouble(pm.rationality) +
+                                   " must be finite and at least 0 (0: actions at random; larger: closer to the "
+                                   "optimum)");
+    if (a.discount) {
+      pm.discount = ConstNumber(*a.discount, "the discount");
+      if (!(pm.discount >= 0.0 && pm.discount < 1.0))
+        Fail(a.discount->loc, "the discount of " + who + " is " + ir::FormatDouble(pm.discount) +
+                                  ": a planner's discount must be in [0, 1)");
+    } else {
+      pm.discount = p_.discount;
+      if (!(pm.discount < 1.0))
+        Fail(m.name.loc, who + " takes the model's discount " + ir::FormatDouble(pm.discount) +
+                             ", but a planner's must be below 1: give it 'discount'");
+    }
+    const size_t na = p_.robot_actions.size();
+    pm.assume.assign(na, 0.0);
+    if (!a.assume) {
+      if (na > 1)
+        Fail(m.name.loc, who + " has no 'assume " + p_.robot_name +
+                             " ...': say which action (or distribution of actions) the human expects of the robot");
+      pm.assume.assign(na, 1.0);
+      return pm;
+    }
+    if (a.assume_agent->text != p_.robot_name)
+      Fail(a.assume_agent->loc, "'assume' names the planning agent ('" + p_.robot_name + "'), not '" +
+                                    a.assume_agent->text + "'");
+    const auto action_of = [&](const ast::Expr& e) {
+      if (e.kind == ast::Expr::Kind::kName)
+        for (size_t i = 0; i < na; ++i)
+          if (p_.robot_actions[i] == e.name) return static_cast<int>(i);
+      Fail(e.loc, "expected an action of '" + p_.robot_name + "'");
+      return -1;
+    };
+    const ast::Dist& d = *a.assume;
+    if (d.kind == ast::Dist::Kind::kUniform) {
+      pm.assume.assign(na, 1.0 / static_cast<double>(na));
+    } else if (d.kind == ast::Dist::Kind::kValue) {
+      pm.assume[action_of(*d.value)] = 1.0;
+    } else {
+      double sum = 0;
+      for (const auto& e : d.entries) {
+        const double pr = ConstNumber(*e.probability, "a probability");
+        if (!(pr >= 0.0 && pr <= 1.0))
+          Fail(e.probability->loc, "the probability " + ir::FormatDouble(pr) + " is outside [0, 1]");
+        pm.assume[action_of(*e.value)] += pr;
+        sum += pr;
+      }
+      if (std::fabs(sum - 1.0) > 1e-9)
+        Fail(d.loc, "the robot's actions as the human assumes them sum to " + ir::FormatDouble(sum) + ", not 1");
+    }
+    return pm;
   }
 
   void ResolveObservations() {

@@ -102,12 +102,28 @@ struct StateFactor {
   std::optional<std::string> label;  ///< value-name prefix for kBool and kRange
 };
 
-/// `model name [prior p] <definition>`: a stochastic policy P(a' | s, a) of the other agent.
+/// `plans { ... }`: the agent's own problem, solved by the compiler; its policy is the
+/// Boltzmann (softmax) choice over its Q values (sema/planner.hpp).
+struct Planner {
+  Location loc;
+  std::optional<Body> reward;         ///< `reward <definition>`: the agent's own reward
+  Location reward_loc;
+  ExprPtr rationality;                ///< `rationality <expr>`: the softmax's inverse temperature
+  std::optional<Name> assume_agent;   ///< `assume robot <dist>`: the other agent's actions, as it assumes them
+  std::optional<Dist> assume;
+  ExprPtr discount;                   ///< `discount <expr>`; unset: the model's discount
+  std::vector<Name> observes;         ///< `observe a, b`; empty: it sees the whole state
+  Location observe_loc;
+};
+
+/// `model name [prior p] <definition>`: a stochastic policy P(a' | s, a) of the other agent, or
+/// `model name [prior p] plans { ... }`: a planner whose policy the compiler derives.
 struct AgentModel {
   Location loc;
   Name name;
   ExprPtr prior;
-  Body policy;
+  Body policy;                     ///< when !planner
+  std::optional<Planner> planner;  ///< an intentional model
 };
 
 struct Agent {

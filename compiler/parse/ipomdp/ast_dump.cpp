@@ -82,8 +82,24 @@ std::string DumpAst(const ast::File& f) {
     out += "agent " + a.name.text + " actions {";
     for (size_t i = 0; i < a.actions.size(); ++i) out += (i ? ", " : "") + Value(a.actions[i]);
     out += "}\n";
-    for (const auto& m : a.models)
-      Body(out, "model " + m.name.text + (m.prior ? " prior " + Expr(*m.prior) : ""), m.policy, "  ");
+    for (const auto& m : a.models) {
+      const std::string head = "model " + m.name.text + (m.prior ? " prior " + Expr(*m.prior) : "");
+      if (!m.planner) {
+        Body(out, head, m.policy, "  ");
+        continue;
+      }
+      const ast::Planner& p = *m.planner;
+      out += "  " + head + " plans\n";
+      if (p.reward) Body(out, "reward", *p.reward, "    ");
+      if (p.rationality) out += "    rationality " + Expr(*p.rationality) + "\n";
+      if (p.assume) out += "    assume " + p.assume_agent->text + " = " + Dist(*p.assume) + "\n";
+      if (p.discount) out += "    discount " + Expr(*p.discount) + "\n";
+      if (!p.observes.empty()) {
+        out += "    observe";
+        for (size_t i = 0; i < p.observes.size(); ++i) out += (i ? ", " : " ") + p.observes[i].text;
+        out += "\n";
+      }
+    }
   }
   for (const auto& t : f.transitions) Body(out, "transition " + t.factor.text, t.body, "");
   for (const auto& o : f.observes) {

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdlib>
+#include <map>
 #include <string>
 #include <tao/pegtl/contrib/parse_tree.hpp>
 #include <vector>
@@ -132,7 +133,8 @@ using Selector = pegtl::parse_tree::selector<
         g::when_rule, g::otherwise_rule, g::condition, g::definition, g::model_decl, g::discount_decl,
         g::horizon_decl, g::param_range, g::param_decl, g::let_decl, g::value_decl, g::enum_type,
         g::bool_type, g::range_type, g::factor_label, g::state_decl, g::actions_decl, g::model_prior,
-        g::human_model, g::agent_decl, g::transition_decl, g::noisy_observe, g::exact_observe,
+        g::human_model, g::planner, g::planner_reward, g::planner_rationality, g::planner_assume,
+        g::planner_discount, g::planner_observe, g::agent_decl, g::transition_decl, g::noisy_observe, g::exact_observe,
         g::observe_decl, g::reward_kind, g::reward_decl, g::start_decl>,
     // The must points that wrap selected rules have to be nodes too, or the parse tree's
     // control would swallow their failure (and so their error); each folds into its child.
@@ -276,6 +278,38 @@ class Converter {
   // A `definition` node: a rule block or '=' dist.
   ast::Body Definition(const Node& n) const { return Body(*n.children.at(0)); }
 
+  // `plans { ... }`: each item at most once.
+  diag::Expected<ast::Planner> Planner(const Node& n) const {
+    ast::Planner p;
+    p.loc = Loc(n);
+    std::map<std::string, ast::Location> seen;
+    for (const auto& c : n.children) {
+      const Node& item = *c;
+      const std::string word(item.string_view().substr(0, item.string_view().find_first_of(" \t\r\n{=")));
+      if (seen.count(word)) {
+        diag::Diagnostic d = diag::Error(Loc(item), "duplicate '" + word + "' in a planner model");
+        d.notes.push_back(diag::Note(seen[word], "first given here"));
+        return d;
+      }
+      seen[word] = Loc(item);
+      if (item.is_type<g::planner_reward>()) {
+        p.reward = Definition(*item.children.at(0));
+        p.reward_loc = Loc(item);
+      } else if (item.is_type<g::planner_rationality>()) {
+        p.rationality = Expr(*item.children.at(0));
+      } else if (item.is_type<g::planner_assume>()) {
+        p.assume_agent = NameOf(*item.children.at(0));
+        p.assume = Dist(*item.children.at(1));
+      } else if (item.is_type<g::planner_discount>()) {
+        p.discount = Expr(*item.children.at(0));
+      } else if (item.is_type<g::planner_observe>()) {
+        p.observe_loc = Loc(item);
+        for (const auto& o : item.children) p.observes.push_back(NameOf(*o));
+      }
+    }
+    return p;
+  }
+
   ast::ValueDecl Value(const Node& n) const {
     ast::ValueDecl v{NameOf(*n.children.at(0)), std::nullopt};
     if (n.children.size() > 1) v.display = std::string(n.children[1]->string_view());
@@ -347,7 +381,14 @@ class Converter {
           size_t next = 1;
           if (item.children.at(next)->is_type<g::model_prior>())
             m.prior = Expr(*item.children[next++]->children.at(0));
-          m.policy = Definition(*item.children.at(next));
+          const Node& def = *item.children.at(next);
+          if (def.is_type<g::planner>()) {
+            auto planner = Planner(def);
+            if (!planner) return planner.error();
+            m.planner = std::move(*planner);
+          } else {
+            m.policy = Definition(def);
+          }
           a.models.push_back(std::move(m));
         }
       }
