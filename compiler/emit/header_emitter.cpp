@@ -78,6 +78,16 @@ std::string Header(const Context& c, const Artifact& a) {
   s += fmt::format("//   compiler:        ipomdpc {} (table ABI {})\n", c.o.compiler_version, kAbi);
   s += fmt::format("//   input hash:      {} (SHA-256 of the canonical model and options)\n", c.hash);
   s += fmt::format("//   solver:          {}\n", c.o.solver);
+  // Intentional models of the human: each planner's own problem (level 0) came first; this
+  // graph solves the robot's problem over them (level 1).
+  bool nested = false;
+  if (c.m.structure)
+    for (const std::string& note : c.m.structure->notes)
+      if (note.rfind("model '", 0) == 0 && note.find(" plans (level 0)") != std::string::npos) {
+        s += fmt::format("//   level 0:         {}\n", CommentSafe(note));
+        nested = true;
+      }
+  if (nested) s += "//   level 1:         the robot's POMDP over those models (this graph)\n";
   s += fmt::format("//   run:             {}\n",
                    a.complete ? "complete (the solver ended on its own)"
                               : "PARTIAL: stopped by " + a.cut_by + " (the best policy found so far)");

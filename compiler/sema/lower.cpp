@@ -503,7 +503,7 @@ class Lowerer {
                            std::to_string(pm.task_states) + " states x " + std::to_string(h.size()) +
                            " actions, discount " + Num(pm.discount) + ", assuming " + p_.robot_name + " {" + assume +
                            "}; value iteration, " + std::to_string(pm.iterations) + " sweeps (last change " +
-                           Num(pm.residual) + "); P(a'|s) = softmax(" + Num(pm.rationality) + " * Q)");
+                           Num(pm.residual) + "); P(a'|s) proportional to exp(" + Num(pm.rationality) + " Q_H(s, a'))");
       }
     }
     std::string sp, constants;

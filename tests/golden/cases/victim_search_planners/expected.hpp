@@ -3,6 +3,10 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      fda3693cec7d2867b370d712ca5b1680452186143a4d2139bc1d707ac259da5e (SHA-256 of the canonical model and options)
 //   solver:          sarsop
+//   level 0:         model 'novice' plans (level 0): a fully observed MDP of 20 states x 2 actions, discount 0.9, assuming robot {follow: 1}; value iteration, 267 sweeps (last change 1.051603249e-12); P(a'|s) proportional to exp(0.5 Q_H(s, a'))
+//   level 0:         model 'intermediate' plans (level 0): a fully observed MDP of 20 states x 2 actions, discount 0.9, assuming robot {follow: 1}; value iteration, 267 sweeps (last change 1.051603249e-12); P(a'|s) proportional to exp(2 Q_H(s, a'))
+//   level 0:         model 'expert' plans (level 0): a fully observed MDP of 20 states x 2 actions, discount 0.9, assuming robot {follow: 1}; value iteration, 267 sweeps (last change 1.051603249e-12); P(a'|s) proportional to exp(8 Q_H(s, a'))
+//   level 1:         the robot's POMDP over those models (this graph)
 //   run:             complete (the solver ended on its own)
 //   certified value: 33.389606495840496 (exact evaluation of this graph at the start belief)
 //   tables:          successor 2 x 40 entries of 1 bits (packed rows), 13 bytes; action 2 entries of 8 bits, 2 bytes
