@@ -6,6 +6,7 @@
 // left it and how much longer the expert's remaining tour (nearest neighbour + 2-opt from there,
 // over the victims not yet found, shortest paths on the true map) is than from where it stopped.
 //   victim_search_trace [--runs N] [--seed S] [--show-run R] [--policies teleoperation oracle paper ...]
+//                       [--set NAME=VALUE ...]   (the simulator's settings, as victim_search_experiment --sweep)
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,7 @@
 #include "mission.hpp"
 #include "path_planner.hpp"
 #include "policy_registry.hpp"
+#include "sweep_study.hpp"
 
 using namespace victim_search;
 
@@ -57,7 +59,25 @@ int main(int argc, char** argv) {
   app.add_option("--seed", root, "root seed");
   app.add_option("--show-run", show_run, "print this run's blocks one by one");
   app.add_option("--policies", policies, "conditions: teleoperation, oracle, autonomy or a compiled policy");
+  std::vector<std::string> settings;
+  app.add_option("--set", settings,
+                 "a simulator setting NAME=VALUE (camera_range, block, block_min, block_max, mission_time, "
+                 "decision_period, frontier, speed: docs/victim_search.md), repeatable");
   CLI11_PARSE(app, argc, argv);
+  ExperimentConfig config;
+  config.conditions = {{"teleoperation", [] { return std::make_unique<AlwaysFollow>(); }},
+                       {"mixed-initiative", [] { return std::make_unique<AlwaysFollow>(); }}};
+  for (const std::string& set : settings) {
+    const size_t eq = set.find('=');
+    const std::string name = set.substr(0, eq);
+    std::optional<std::string> error = eq == std::string::npos || name == "policy"
+                                           ? std::optional<std::string>("expected NAME=VALUE, NAME a simulator setting")
+                                           : ApplySetting(name, set.substr(eq + 1), config);
+    if (error) {
+      fmt::print(stderr, "victim_search_trace: error: --set {}: {}\n", set, *error);
+      return 2;
+    }
+  }
 
   for (const std::string& name : policies) {
     if (name != "teleoperation" && !FindPolicy(name)) {
@@ -69,9 +89,9 @@ int main(int argc, char** argv) {
     int restarts = 0;
     for (int r = 0; r < runs; ++r) {
       const uint64_t seed = RunSeed(root, r);
-      MissionConfig m;
+      const MissionConfig m = config.mission;
       const World world = GenerateWorld(m.world, seed);
-      std::unique_ptr<Operator> op = MakeOperator(OperatorKind::kIntermediate, world, m.robot, DeriveSeed(seed, 0x0e));
+      std::unique_ptr<Operator> op = MakeOperator(OperatorKind::kIntermediate, world, m.robot, DeriveSeed(seed, 0x0e), m.operators);
       std::unique_ptr<Policy> policy =
           name == "teleoperation" ? std::make_unique<AlwaysFollow>() : FindPolicy(name)->make();
       std::vector<DistanceField> to_victim;

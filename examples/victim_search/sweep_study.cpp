@@ -611,7 +611,7 @@ int RunSweepCommand(const SweepCommand& cmd) {
   for (const std::string& f : run->failures) fmt::print(stderr, "victim_search_experiment: job failed: {}\n", f);
   const std::vector<std::vector<FindingTest>> tests = TestFindings(*plan, *run, cmd.alpha);
   const std::string summary = FormatSweepSummary(*plan, tests, cmd.alpha);
-  if (!cmd.quiet) fmt::print("{}", summary);
+  fmt::print("{}", summary);
   WriteFile(cmd.out_dir + "/sweep_cells.csv", SweepCellsCsv(plan->grid, tests));
   WriteFile(cmd.out_dir + "/sweep_summary.txt", summary);
   const bool plots_ok = WriteSweepMaps(cmd.out_dir, *plan, tests, *axes, cmd.alpha, cmd.plots);

@@ -126,7 +126,7 @@ struct SweepCommand {
   double alpha = 0.05;
   bool fresh = false;  ///< discard the journal instead of resuming from it
   bool plots = true;
-  bool quiet = false;
+  bool quiet = false;  ///< no progress on stderr (the summary is still printed)
 };
 
 /// victim_search_experiment --sweep: plans, runs (resuming from out_dir/sweep_journal.jsonl when it
