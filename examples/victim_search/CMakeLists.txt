@@ -163,6 +163,12 @@ if(IPOMDPC_BUILD_TESTS)
     set_tests_properties(victim_search_sweep_bad_spec_${_vs_id} PROPERTIES
       PASS_REGULAR_EXPRESSION "error: --sweep ${_vs_message}.*exit status 2")
   endforeach()
+  # With MPI: 2 ranks against one process (--sweep and --sweep-cost), and a killed run resumed.
+  if(MPI_C_FOUND AND IPOMDPC_MPIEXEC)
+    add_test(NAME victim_search_sweep_mpi COMMAND ${IPOMDPC_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi_test.sh
+             $<TARGET_FILE:victim_search_experiment> ${IPOMDPC_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi)
+    set_tests_properties(victim_search_sweep_mpi PROPERTIES TIMEOUT 300)
+  endif()
   ipomdpc_add_test(victim_search_policy_test SOURCES victim_search_policy_test.cpp
                    LIBS victim_search_policies victim_search_policy_paper)
   # The terminal mode, scripted: turning on the spot (a = turn left, then 4 ticks of nothing,
