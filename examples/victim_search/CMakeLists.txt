@@ -57,6 +57,13 @@ victim_search_policy(paper_defaults victim_search.ipomdp
 victim_search_policy(latent_type victim_search_operators.ipomdp
   "models/victim_search_operators.ipomdp: latent operator type (novice/intermediate/expert), calibrated"
   --precision 1e-5 ${VICTIM_SEARCH_CALIBRATION} ${VICTIM_SEARCH_LATENT})
+# The same three operator types as planners (an intentional model: each type's policy is the
+# softmax of its own Q values, solved by the compiler at level 0), with the calibrated task
+# dynamics; the types differ in rationality only (docs/language.md section 4).
+victim_search_policy(planners victim_search_planners.ipomdp
+  "models/victim_search_planners.ipomdp: the three operator types as planners (rationality 0.5/2/8), calibrated"
+  --precision 1e-5 ${VICTIM_SEARCH_CALIBRATION} -Dexploit_loss=0.03222 -Dexplore_gain=0.06767
+  -Dfrontier_gain=0.03255 -Djump=0.003278)
 foreach(cost IN LISTS VICTIM_SEARCH_COSTS)
   string(REPLACE "." "_" cost_id ${cost})
   victim_search_policy(cost_${cost_id} victim_search_cost.ipomdp
