@@ -124,6 +124,11 @@ DbnReads AnalyzeReads(const Program& p) {
     if (comp.kind == Component::kHumanAction) {
       if (p.model_comp >= 0) r.comps.push_back(p.model_comp);
       for (const CBody& policy : p.policies) CollectBody(policy, r, unsure);
+      // A planner's policy (sema/planner.hpp) reads the whole task state: every factor.
+      for (const auto& planner : p.planners)
+        if (planner)
+          for (int f = 0; f < k; ++f)
+            if (p.comps[f].kind == Component::kFactor) r.comps.push_back(f);
     } else if (comp.kind == Component::kFactor && p.transitions[c]) {
       CollectBody(*p.transitions[c], r, unsure);
     } else {
