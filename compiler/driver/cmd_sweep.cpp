@@ -82,10 +82,13 @@ int Run(SweepCommand& c) {
   o.runner.progress = !c.solver.quiet && (c.solver.progress || core::Progress::StderrIsTerminal());
   core::StopControl::InstallSignalHandler();
   o.runner.should_stop = [] { return core::StopControl::Interrupted(); };
-  if (!std::filesystem::exists(c.model.path)) {
-    return ReportError(diag::Error(fmt::format("cannot read '{}': no such file", c.model.path)));
-  }
-  if (c.fresh && !mpi) std::filesystem::remove(o.out_dir + "/journal.jsonl");
+  // The process that will hold the results (rank 0, or the only one) reports a missing model
+  // once and, with --fresh, removes the journal before any rank starts.
+  const bool root = sweep::LauncherRank() == 0;
+  if (!std::filesystem::exists(c.model.path))
+    return root ? ReportError(diag::Error(fmt::format("cannot read '{}': no such file", c.model.path)))
+                : kExitBadModel;
+  if (c.fresh && root) std::filesystem::remove(o.out_dir + "/journal.jsonl");
   auto r = sweep::RunModelSweep(o);
   if (!r) return ReportError(r.error());
   if (!r->run.root) return kExitOk;  // another rank: rank 0 reports

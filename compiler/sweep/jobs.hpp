@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -31,10 +30,6 @@ struct Shared {
   std::mutex mu;  ///< guards report, journal, progress
   std::FILE* journal = nullptr;
   std::string journal_error;
-  /// Reads the journal (marking its jobs done) and opens it for appending; only the process that
-  /// holds the results calls it (RunOverMpi: rank 0). Its error lands in open_error.
-  std::function<diag::Expected<bool>()> open_journal;
-  std::string open_error;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last_progress{};
 
   Shared(const std::vector<std::string>& k, const JobFunction& j, const RunOptions& o, RunReport& r)
@@ -48,10 +43,16 @@ struct Shared {
   void Progress(bool force);
 };
 
+/// This process's rank and the number of ranks, initializing MPI on the first call (and
+/// finalizing it at exit). Only in a build with MPI (mpi_jobs.cpp); {0, 1} without it.
+struct MpiWorld {
+  int rank = 0, ranks = 1;
+};
+MpiWorld StartMpi();
+
 /// Rank 0 under MPI: dispatches `shared.pending` to the other ranks while `threads` local threads
-/// work too. Other ranks: runs what rank 0 hands out. Sets report.root/ranks. Only in a build
-/// with MPI (mpi_jobs.cpp); returns false without it.
-bool RunOverMpi(Shared& shared, int threads);
+/// work too (an empty list stops every rank). Other ranks: run what rank 0 hands out.
+void RunOverMpi(Shared& shared, const MpiWorld& world, int threads);
 
 /// Runs `shared.pending` on `threads` local threads, the caller's among them.
 void RunLocally(Shared& shared, int threads);

@@ -79,7 +79,7 @@ void Dispatcher(Shared& shared, int ranks, int threads) {
       if (ParseOutcomeLine(buf, &index, &key, &o) && index < shared.keys.size() && key == shared.keys[index])
         shared.Record(index, std::move(o));
     }
-    const std::optional<size_t> next = shared.open_error.empty() ? shared.Take() : std::nullopt;
+    const std::optional<size_t> next = shared.Take();
     const int64_t reply = next ? static_cast<int64_t>(*next) : -1;
     PMPI_Send(&reply, 1, MPI_INT64_T, status.MPI_SOURCE, kTagJob, MPI_COMM_WORLD);
     if (reply < 0) --active;
@@ -89,30 +89,19 @@ void Dispatcher(Shared& shared, int ranks, int threads) {
 
 }  // namespace
 
-bool RunOverMpi(Shared& shared, int threads) {
+MpiWorld StartMpi() {
   EnsureInitialized();
-  int rank = 0, ranks = 1;
-  PMPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  PMPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  shared.report.ranks = ranks;
-  if (rank != 0) {
-    shared.report.root = false;
-    shared.report.outcomes.clear();
-    shared.report.done.clear();
+  MpiWorld w;
+  PMPI_Comm_rank(MPI_COMM_WORLD, &w.rank);
+  PMPI_Comm_size(MPI_COMM_WORLD, &w.ranks);
+  return w;
+}
+
+void RunOverMpi(Shared& shared, const MpiWorld& world, int threads) {
+  if (world.rank != 0)
     Worker(shared);
-    return true;
-  }
-  if (shared.open_journal) {
-    auto opened = shared.open_journal();
-    if (!opened) shared.open_error = opened.error().message;
-  }
-  std::vector<size_t> todo;
-  if (shared.open_error.empty())
-    for (size_t i : shared.pending)
-      if (!shared.report.done[i]) todo.push_back(i);
-  shared.pending = std::move(todo);
-  Dispatcher(shared, ranks, threads);
-  return true;
+  else
+    Dispatcher(shared, world.ranks, threads);
 }
 
 }  // namespace detail

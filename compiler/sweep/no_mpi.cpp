@@ -7,7 +7,8 @@ namespace ipomdpc::sweep {
 bool BuiltWithMpi() { return false; }
 
 namespace detail {
-bool RunOverMpi(Shared&, int) { return false; }
+MpiWorld StartMpi() { return {}; }
+void RunOverMpi(Shared& shared, const MpiWorld&, int threads) { RunLocally(shared, threads); }
 }  // namespace detail
 
 }  // namespace ipomdpc::sweep

@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -173,7 +174,33 @@ diag::Expected<bool> ReadJournal(const RunOptions& o, const std::vector<std::str
   return line_no > 0;
 }
 
+// Reads the journal into the report and opens it for appending (writing its first line when new).
+diag::Expected<bool> OpenJournal(const RunOptions& o, const std::vector<std::string>& keys, RunReport& r,
+                                 std::FILE** out) {
+  if (o.journal.empty()) return true;
+  auto had = ReadJournal(o, keys, r);
+  if (!had) return had.error();
+  *out = std::fopen(o.journal.c_str(), "ab");
+  if (!*out) return diag::Error(fmt::format("cannot write the journal '{}'", o.journal));
+  if (!*had) {
+    nlohmann::ordered_json h;
+    h[kJournalMagic] = 1;
+    h["fingerprint"] = o.fingerprint;
+    h["jobs"] = keys.size();
+    const std::string line = h.dump() + "\n";
+    std::fwrite(line.data(), 1, line.size(), *out);
+    std::fflush(*out);
+  }
+  return true;
+}
+
 }  // namespace
+
+int LauncherRank() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK", "SLURM_PROCID"})
+    if (const char* value = std::getenv(v)) return std::atoi(value);
+  return 0;
+}
 
 bool LaunchedByMpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMI_RANK", "PMIX_RANK", "MPI_LOCALNRANKS"})
@@ -188,41 +215,28 @@ diag::Expected<RunReport> RunJobs(const std::vector<std::string>& keys, const Jo
   report.outcomes.assign(keys.size(), Outcome{false, {}, "not run", 0});
   report.done.assign(keys.size(), false);
   detail::Shared shared(keys, job, options, report);
-  // Rank 0 (or the only process) owns the journal; under MPI the other ranks learn that they are
-  // not rank 0 inside RunOverMpi, before touching it.
-  const bool mpi = LaunchedByMpi() && BuiltWithMpi();
-  const auto open_journal = [&]() -> diag::Expected<bool> {
-    if (options.journal.empty()) return true;
-    auto had = ReadJournal(options, keys, report);
-    if (!had) return had.error();
-    shared.journal = std::fopen(options.journal.c_str(), "ab");
-    if (!shared.journal) return diag::Error(fmt::format("cannot write the journal '{}'", options.journal));
-    if (!*had) {
-      nlohmann::ordered_json h;
-      h[kJournalMagic] = 1;
-      h["fingerprint"] = options.fingerprint;
-      h["jobs"] = keys.size();
-      const std::string line = h.dump() + "\n";
-      std::fwrite(line.data(), 1, line.size(), shared.journal);
-      std::fflush(shared.journal);
-    }
-    return true;
-  };
-  for (size_t i = 0; i < keys.size(); ++i) shared.pending.push_back(i);
-  if (mpi) {
-    shared.open_journal = open_journal;
-    detail::RunOverMpi(shared, report.threads);
+  // Under MPI only rank 0 holds the results: it alone reads and appends to the journal.
+  detail::MpiWorld world;
+  if (LaunchedByMpi() && BuiltWithMpi()) world = detail::StartMpi();
+  report.ranks = world.ranks;
+  report.root = world.rank == 0;
+  std::optional<diag::Diagnostic> journal_failed;
+  if (report.root) {
+    if (auto opened = OpenJournal(options, keys, report, &shared.journal); !opened)
+      journal_failed = opened.error();
+    if (!journal_failed)  // the jobs the journal does not hold (none on an error: every rank stops)
+      for (size_t i = 0; i < keys.size(); ++i)
+        if (!report.done[i]) shared.pending.push_back(i);
   } else {
-    auto opened = open_journal();
-    if (!opened) return opened.error();
-    std::vector<size_t> todo;
-    for (size_t i : shared.pending)
-      if (!report.done[i]) todo.push_back(i);
-    shared.pending = std::move(todo);
-    detail::RunLocally(shared, report.threads);
+    report.outcomes.clear();
+    report.done.clear();
   }
+  if (world.ranks > 1)
+    detail::RunOverMpi(shared, world, report.threads);
+  else
+    detail::RunLocally(shared, report.threads);
   if (shared.journal) std::fclose(shared.journal);
-  if (!shared.open_error.empty()) return diag::Error(shared.open_error);
+  if (journal_failed) return *journal_failed;
   if (!shared.journal_error.empty()) return diag::Error(shared.journal_error);
   if (report.root) {
     shared.Progress(true);

@@ -61,6 +61,10 @@ struct RunReport {
 diag::Expected<RunReport> RunJobs(const std::vector<std::string>& keys, const JobFunction& job,
                                   const RunOptions& options);
 
+/// This process's rank as its launcher set it in the environment (0 when none did), known
+/// before RunJobs: the process that will hold the results (rank 0) may prepare the output folder.
+int LauncherRank();
+
 /// Built with MPI support (the optional component; find_package(MPI) found it).
 bool BuiltWithMpi();
 /// The environment says an MPI launcher started this process (OMPI_COMM_WORLD_SIZE, PMI_SIZE,

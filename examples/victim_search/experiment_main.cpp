@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
     // the cost policies), journalled in the output folder: mpirun spreads them over ranks, and a
     // killed run resumes. Only the root process writes the outputs.
     const std::string journal = out_dir + "/sweep_journal.jsonl";
-    if (LauncherRank() == 0) {
+    if (ipomdpc::sweep::LauncherRank() == 0) {
       std::filesystem::create_directories(out_dir);
       if (fresh) std::filesystem::remove(journal);
     }

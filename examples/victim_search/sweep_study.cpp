@@ -540,13 +540,6 @@ std::string SweepFingerprint(const std::string& mode, const std::vector<std::str
   return s;
 }
 
-int LauncherRank() {
-  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK", "SLURM_PROCID"}) {
-    if (const char* v = std::getenv(var)) return std::atoi(v);
-  }
-  return 0;
-}
-
 namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void OnStopSignal(int) { g_stop = true; }
@@ -577,7 +570,7 @@ int RunSweepCommand(const SweepCommand& cmd) {
   // Only the root writes. RunJobs tells a process whether it is the root only afterwards, so the
   // folder and a fresh start belong to the process whose launcher rank is 0 (or that no launcher
   // started): a non-root rank must not remove the journal the root is writing.
-  const bool maybe_root = LauncherRank() == 0;
+  const bool maybe_root = ipomdpc::sweep::LauncherRank() == 0;
   if (maybe_root) {
     std::filesystem::create_directories(cmd.out_dir);
     if (cmd.fresh) std::filesystem::remove(journal);

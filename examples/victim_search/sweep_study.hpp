@@ -140,11 +140,6 @@ int RunSweepCommand(const SweepCommand& command);
 std::string SweepFingerprint(const std::string& mode, const std::vector<std::string>& specs,
                              const ExperimentConfig& base, const std::vector<std::string>& policies);
 
-/// This process's rank as its MPI launcher gives it in the environment (OMPI_COMM_WORLD_RANK,
-/// PMIX_RANK, PMI_RANK, SLURM_PROCID), 0 without a launcher: the process that creates the output
-/// folder and, with --fresh, removes the journal, before RunJobs.
-int LauncherRank();
-
 /// Installs SIGINT/SIGTERM handlers that ask a running sweep to stop between jobs; the returned
 /// function polls them (RunOptions::should_stop).
 std::function<bool()> StopOnSignal();

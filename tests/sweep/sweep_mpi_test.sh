@@ -63,4 +63,8 @@ done_before=$(finished mpikilled/journal.jsonl)
 "${mpi[@]}" "$ipomdpc" "${args[@]}" --out mpikilled 2>resume_mpi.txt
 grep -q "$done_before resumed from the journal" resume_mpi.txt || fail "MPI resume: $(tail -1 resume_mpi.txt)"
 cmp single/sweep.csv mpikilled/sweep.csv || fail "the resumed MPI sweep differs"
+# --fresh under MPI: rank 0 discards the journal before any rank starts, and every point runs again.
+"${mpi[@]}" "$ipomdpc" "${args[@]}" --out mpikilled --fresh 2>fresh_mpi.txt
+grep -q "0 resumed from the journal, 12 run" fresh_mpi.txt || fail "MPI --fresh: $(tail -1 fresh_mpi.txt)"
+cmp single/sweep.csv mpikilled/sweep.csv || fail "the fresh MPI sweep differs"
 echo "sweep_mpi_test: ok ($done_before of 12 points finished before the MPI kill)"
