@@ -101,13 +101,11 @@ std::optional<diag::Diagnostic> PlanHumanModels(Program& p) {
   for (size_t m = 0; m < p.planners.size(); ++m) {
     if (!p.planners[m]) continue;
     PlannerModel& pm = *p.planners[m];
-    // The task dynamics with the human's reward and discount (the human's next action is the
-    // placeholder's uniform draw there: the human MDP reads only the task part of a successor).
+    // The task dynamics with the human's reward. The human's next action is drawn uniformly
+    // there (or by a planner solved before this one); Solve reads only the task part of each
+    // successor, so that choice does not matter. The discount is the planner's own (Solve's).
     Program human = p;
     human.rewards = pm.rewards;
-    human.discount = pm.discount;
-    for (auto& other : human.planners)
-      if (other) other->policy.clear();
     diag::Sink scratch;  // its warnings are the robot model's, reported when that is lowered
     auto h = LowerProgram(human, scratch);
     if (!h) return h.take_error();

@@ -157,8 +157,9 @@ struct Program {
   std::vector<Origin> transition_origin;
   /// The human's models: one policy P(a_H' | s, a_H) each, with its prior.
   std::vector<CBody> policies;
-  /// Per model: set for a planner (its entry in `policies` is then a uniform placeholder until
-  /// PlanHumanModels fills PlannerModel::policy, which lowering uses instead).
+  /// Per model: set for a planner. Its entry in `policies` is the uniform choice, with which
+  /// PlanHumanModels lowers the human's own problem; once PlannerModel::policy is solved,
+  /// lowering uses that instead.
   std::vector<std::optional<PlannerModel>> planners;
   std::vector<std::string> model_names;
   std::vector<double> model_priors;

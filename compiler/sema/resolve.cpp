@@ -294,11 +294,14 @@ class Resolver {
     for (const auto& m : human_->models) {
       p_.model_names.push_back(m.name.text);
       if (m.planner) {
-        CBody placeholder;  // replaced by the planner's policy when lowering (PlannerModel::policy)
-        placeholder.loc = m.loc;
-        placeholder.dist.kind = CDist::kUniform;
-        placeholder.dist.loc = m.loc;
-        p_.policies.push_back(std::move(placeholder));
+        // The human's own problem is lowered with this uniform choice of its next action
+        // (PlanHumanModels reads only the task part of each successor); the robot's model is
+        // lowered with the planner's solved policy instead (PlannerModel::policy).
+        CBody uniform;
+        uniform.loc = m.loc;
+        uniform.dist.kind = CDist::kUniform;
+        uniform.dist.loc = m.loc;
+        p_.policies.push_back(std::move(uniform));
         p_.planners.push_back(ResolvePlanner(m));
       } else {
         p_.policies.push_back(compiler_.CompileBody(m.policy, Ctx::kDynamics, p_.human_comp, false));
