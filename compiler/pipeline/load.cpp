@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <optional>
 
 #include "ir/dump.hpp"
@@ -10,6 +11,7 @@
 #include "parse/ipomdp/parser.hpp"
 #include "parse/pomdpx/reader.hpp"
 #include "sema/lower.hpp"
+#include "solve/solver.hpp"
 
 namespace ipomdpc::pipeline {
 
@@ -42,6 +44,37 @@ ir::ValidateOptions Validation(const LoadOptions& opts) {
   return v;
 }
 
+// The human's POMDP of a planner that sees part of the state (sema/planner.hpp), solved by SARSOP
+// to a gap of kPlannerGap of its value range max|R| / (1 - discount): the gap, not the clock,
+// ends the run (so the result is the same on every machine), within kPlannerSeconds. The lower
+// bound's vectors, which the controller reads, settle long before the upper bound closes (on
+// models/victim_search_planners.ipomdp's novice: 14.567 at this gap, reached in 0.1 s, and 14.574
+// after 10 s aimed at a gap of 1e-4).
+constexpr double kPlannerGap = 5e-3;
+constexpr double kPlannerSeconds = 20;
+diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std::string& what) {
+  double r_max = 0;
+  for (int s = 0; s < h.num_states(); ++s)
+    for (int a = 0; a < h.num_actions(); ++a) r_max = std::max(r_max, std::fabs(h.R(s, a)));
+  solve::SolverOptions o;
+  o.solver = "sarsop";
+  o.time_limit = kPlannerSeconds;
+  o.threads = 1;
+  o.point.precision = std::max(1e-12, kPlannerGap * r_max / (1.0 - h.discount));
+  auto solver = solve::MakeSolver(o);
+  if (!solver) return solver.take_error();
+  auto result = (**solver)(h, core::StopControl(o.time_limit));
+  if (!result) return diag::Error(what + ": its POMDP: " + result.error().message);
+  sema::PlannerSolution out;
+  for (const auto& v : result->value_function.vectors) out.vectors.push_back(v.values);
+  out.lower = result->stats.lower.value_or(0.0);
+  out.upper = result->stats.upper.value_or(out.lower);
+  out.solver = "sarsop to a gap of " + ir::FormatDouble(o.point.precision) +
+               (result->stats.timed_out ? " (cut at " + ir::FormatDouble(kPlannerSeconds) + " s)" : std::string()) +
+               ", " + std::to_string(out.vectors.size()) + " vectors";
+  return out;
+}
+
 // parse/ipomdp -> [ast] -> sema (resolve, lower, validate).
 diag::Expected<ir::Model> LoadIpomdp(const std::string& path, const LoadOptions& opts, diag::Sink& sink,
                                      const Dumps& dumps) {
@@ -54,6 +87,7 @@ diag::Expected<ir::Model> LoadIpomdp(const std::string& path, const LoadOptions&
   for (const auto& [name, value] : opts.defines) l.defines.push_back({name, value});
   l.max_memory = opts.max_memory;
   l.validate = Validation(opts);
+  l.solve_planner = SolvePlanner;
   return sema::Lower(*file, l, sink);
 }
 

@@ -121,14 +121,29 @@ DbnReads AnalyzeReads(const Program& p) {
     const Component& comp = p.comps[c];
     ReadSet r;
     bool unsure = false;
+    // A planner's policy (sema/planner.hpp) reads the whole task state (every factor) when it
+    // sees it; otherwise its controller node, its own action and the factors it sees, as does
+    // the node's move.
+    const auto planner_reads = [&](ReadSet& r) {
+      for (const auto& planner : p.planners) {
+        if (!planner || (comp.kind == Component::kHumanNode && !planner->partial)) continue;
+        if (!planner->partial) {
+          for (int f = 0; f < k; ++f)
+            if (p.comps[f].kind == Component::kFactor) r.comps.push_back(f);
+          continue;
+        }
+        r.comps.push_back(p.human_comp);
+        r.comps.push_back(p.node_comp);
+        for (int f : planner->observes) r.comps.push_back(f);
+      }
+    };
     if (comp.kind == Component::kHumanAction) {
       if (p.model_comp >= 0) r.comps.push_back(p.model_comp);
       for (const CBody& policy : p.policies) CollectBody(policy, r, unsure);
-      // A planner's policy (sema/planner.hpp) reads the whole task state: every factor.
-      for (const auto& planner : p.planners)
-        if (planner)
-          for (int f = 0; f < k; ++f)
-            if (p.comps[f].kind == Component::kFactor) r.comps.push_back(f);
+      planner_reads(r);
+    } else if (comp.kind == Component::kHumanNode) {
+      if (p.model_comp >= 0) r.comps.push_back(p.model_comp);
+      planner_reads(r);
     } else if (comp.kind == Component::kFactor && p.transitions[c]) {
       CollectBody(*p.transitions[c], r, unsure);
     } else {

@@ -27,14 +27,15 @@ bool IsIntegral(double v) { return std::isfinite(v) && v == std::floor(v) && std
 
 int Scope::ComponentByName(const std::string& name) const {
   for (size_t i = 0; i < program.comps.size(); ++i)
-    if (program.comps[i].kind != Component::kModel && program.comps[i].name == name) return static_cast<int>(i);
+    if (program.comps[i].kind != Component::kModel && program.comps[i].kind != Component::kHumanNode &&
+        program.comps[i].name == name) return static_cast<int>(i);
   return -1;
 }
 
 std::vector<std::string> Scope::ComponentNames() const {
   std::vector<std::string> v;
   for (const auto& c : program.comps)
-    if (c.kind != Component::kModel) v.push_back(c.name);
+    if (c.kind != Component::kModel && c.kind != Component::kHumanNode) v.push_back(c.name);
   return v;
 }
 

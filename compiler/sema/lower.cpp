@@ -143,7 +143,8 @@ class Lowerer {
  private:
   int ObsSize(int o) const { return p_.comps[p_.observations[o].of].size(); }
   bool IsConstantFactor(int c) const {
-    return p_.comps[c].kind == Component::kFactor && p_.comps[c].size() == 1;
+    return (p_.comps[c].kind == Component::kFactor || p_.comps[c].kind == Component::kHumanNode) &&
+           p_.comps[c].size() == 1;
   }
 
   void Decode(int s, int* idx) const {
@@ -351,13 +352,30 @@ class Lowerer {
     }
     Acc& acc = acc_[c];
     acc.Reset(comp.size());
+    const int m = p_.model_comp >= 0 ? env.cur[p_.model_comp] : 0;
+    const PlannerModel* pm = comp.kind == Component::kFactor || m >= static_cast<int>(p_.planners.size()) || !p_.planners[m]
+                                 ? nullptr
+                                 : &*p_.planners[m];
+    // A planner that sees part of the state: its controller's node after the current step
+    // (sema/planner.hpp); a node past the model's own count (another planner's) is read as 0.
+    const auto next_node = [&]() {
+      int n = env.cur[p_.node_comp];
+      if (n >= pm->nodes) n = 0;
+      const int a = env.cur[p_.human_comp];
+      return pm->node_next[(static_cast<size_t>(n) * p_.comps[p_.human_comp].size() + a) * pm->human_observations +
+                           HumanObservation(p_, *pm, env.cur)];
+    };
+    if (comp.kind == Component::kHumanNode) {
+      out.assign(1, {pm && pm->partial && !pm->node_next.empty() ? next_node() : 0, 1.0});
+      return;
+    }
     if (comp.kind == Component::kHumanAction) {
-      int m = p_.model_comp >= 0 ? env.cur[p_.model_comp] : 0;
-      if (m < static_cast<int>(p_.planners.size()) && p_.planners[m] && !p_.planners[m]->policy.empty()) {
-        // A planner's policy, solved before lowering (sema/planner.hpp).
-        int x = 0;
-        for (size_t k = 0; k < p_.comps.size(); ++k) x += env.cur[k] * stride_[k];
-        const double* row = p_.planners[m]->policy.data() + static_cast<size_t>(x) * comp.size();
+      const double* row = nullptr;  // a planner's policy, solved before lowering
+      if (pm && !pm->partial && !pm->task_policy.empty())
+        row = pm->task_policy.data() + static_cast<size_t>(TaskIndex(p_, env.cur)) * comp.size();
+      else if (pm && pm->partial && !pm->node_policy.empty())
+        row = pm->node_policy.data() + static_cast<size_t>(next_node()) * comp.size();
+      if (row) {
         for (int a = 0; a < comp.size(); ++a)
           if (row[a] > 0.0) acc.Add(a, row[a]);
         acc.Take(out);
@@ -459,6 +477,10 @@ class Lowerer {
           if (p_.model_priors[j] > 0) dists[c].push_back({static_cast<int>(j), p_.model_priors[j]});
         continue;
       }
+      if (comp.kind == Component::kHumanNode) {  // every controller starts at its node 0
+        dists[c].push_back({0, 1.0});
+        continue;
+      }
       acc_[c].Reset(comp.size());
       std::string origin = "the start distribution of '" + comp.name + "'";
       Where w{Where::kStart, &origin, &env};
@@ -499,6 +521,23 @@ class Lowerer {
         std::string assume;
         for (size_t r = 0; r < pm.assume.size(); ++r)
           if (pm.assume[r] > 0) assume += (assume.empty() ? "" : ", ") + p_.robot_actions[r] + ": " + Num(pm.assume[r]);
+        if (pm.partial) {
+          std::string sees;
+          for (int c : pm.observes) sees += (sees.empty() ? "" : ", ") + p_.comps[c].name;
+          st.notes.push_back(
+              "model '" + p_.model_names[j] + "' plans (level 0): a POMDP of " + std::to_string(pm.task_states) +
+              " states x " + std::to_string(h.size()) + " actions x " + std::to_string(pm.human_observations) +
+              " observations (it sees " + (sees.empty() ? std::string("nothing") : sees) + "), discount " +
+              Num(pm.discount) + ", assuming " + p_.robot_name + " {" + assume + "}; " + pm.solver + ", bounds [" +
+              Num(pm.lower) + ", " + Num(pm.upper) + "] at its start belief; a controller of " +
+              std::to_string(pm.nodes) + " node(s) (beliefs reached from the start: " +
+              std::to_string(pm.beliefs_reached) +
+              (pm.beliefs_reached > pm.nodes ? ", the rest sent to the nearest node, L1 distance up to " +
+                                                   Num(pm.merge_distance)
+                                             : std::string()) +
+              "); P(a'|n) proportional to exp(" + Num(pm.rationality) + " Q_H(n, a'))");
+          continue;
+        }
         st.notes.push_back("model '" + p_.model_names[j] + "' plans (level 0): a fully observed MDP of " +
                            std::to_string(pm.task_states) + " states x " + std::to_string(h.size()) +
                            " actions, discount " + Num(pm.discount) + ", assuming " + p_.robot_name + " {" + assume +
@@ -546,7 +585,19 @@ class Lowerer {
             queue.push_back(static_cast<int>(it.col()));
           }
     }
-    int unreachable = S - static_cast<int>(queue.size());
+    // The human's controller node is unreachable in most combinations with the task state (a
+    // node stands for a belief, reached only where that belief is): a state counts as
+    // unreachable only when no node makes it reachable.
+    if (p_.node_comp >= 0 && p_.comps[p_.node_comp].size() > 1) {
+      const int ns = stride_[p_.node_comp], nn = p_.comps[p_.node_comp].size();
+      for (int s = 0; s < S; ++s) {
+        if (seen[s] != 1) continue;
+        const int base = s - ((s / ns) % nn) * ns;
+        for (int n = 0; n < nn; ++n)
+          if (!seen[base + n * ns]) seen[base + n * ns] = 2;
+      }
+    }
+    const int unreachable = static_cast<int>(std::count(seen.begin(), seen.end(), 0));
     if (unreachable > 0) {
       int example = static_cast<int>(std::find(seen.begin(), seen.end(), 0) - seen.begin());
       sink_.Report(diag::Warning(p_.model_loc, "unreachable-state",
@@ -630,7 +681,10 @@ diag::Expected<ir::Model> Lower(const ast::File& file, const LowerOptions& opts,
   // Estimated from the declared sizes before anything is allocated.
   if (auto too_big = CheckModelSize(*program, opts.max_memory)) return std::move(*too_big);
   NameRangeValues(*program);
-  if (auto error = PlanHumanModels(*program)) return std::move(*error);
+  if (auto error = PlanHumanModels(*program, opts.solve_planner)) return std::move(*error);
+  // The controllers' nodes have joined the interactive state.
+  if (program->node_comp >= 0)
+    if (auto too_big = CheckModelSize(*program, opts.max_memory)) return std::move(*too_big);
   auto model = LowerProgram(*program, sink);
   if (!model) return model;
   if (auto error = ir::FirstValidationError(*model, opts.validate, sink, DeclarationOf(*program)))

@@ -1,7 +1,7 @@
 #pragma once
 // Lowering of a .ipomdp model to the IR: ast::File -> (Resolve) -> Program -> ir::Model.
 //
-// The interactive state is IS = [M_j x] A_H x S_1 x ... x S_n (mixed radix, first most
+// The interactive state is IS = [M_j x] A_H x [N_H x] S_1 x ... x S_n (mixed radix, first most
 // significant); its names join the value labels with '/', e.g. "exploit/level3/victim0".
 // Lowering evaluates every rule at every interactive state and robot action, so the checks
 // that depend on values are exhaustive: outcomes outside a factor's domain, probabilities that
@@ -16,6 +16,7 @@
 #include "ir/model.hpp"
 #include "parse/ipomdp/ast.hpp"
 #include "sema/dbn_builder.hpp"
+#include "sema/planner.hpp"
 #include "sema/program.hpp"
 
 namespace ipomdpc::sema {
@@ -27,6 +28,9 @@ struct LowerOptions {
   /// that fails points at the declaration that defines it (the first transition, observation,
   /// reward or start of the model).
   ir::ValidateOptions validate;
+  /// Solves the POMDP of a planner that sees part of the state (sema/planner.hpp); the pipeline
+  /// sets it. Unset: its controller comes from the QMDP vectors (sema/planner.hpp).
+  PlannerSolver solve_planner;
 };
 
 /// Resolves, lowers and validates a parsed file. Returns the first error; warnings go to `sink`.

@@ -26,12 +26,23 @@ std::vector<double> Softmax(const std::vector<double>& q, double rationality) {
 namespace {
 
 constexpr int kMaxSweeps = 1'000'000;
+constexpr double kSameBelief = 1e-9;  // L1 distance under which two beliefs share a node
 
-// The human's MDP for model m, solved; fills pm.policy over every interactive state.
-void Solve(const Program& p, const ir::Model& h, int m, PlannerModel& pm) {
+std::vector<int> Strides(const Program& p) {
   const int k = static_cast<int>(p.comps.size());
   std::vector<int> stride(k, 1);
   for (int c = k - 2; c >= 0; --c) stride[c] = stride[c + 1] * p.comps[c + 1].size();
+  return stride;
+}
+
+void Decode(const Program& p, const std::vector<int>& stride, int x, int* idx) {
+  for (size_t c = 0; c < p.comps.size(); ++c) idx[c] = (x / stride[c]) % p.comps[c].size();
+}
+
+// The human's MDP for model m, solved; fills pm.task_policy. `h` is the interactive state as
+// lowered with the human's reward (every human action component uniform).
+void SolveMdp(const Program& p, const ir::Model& h, int m, PlannerModel& pm) {
+  const std::vector<int> stride = Strides(p);
   const int S = h.num_states(), A = static_cast<int>(h.actions.size());
   const int hc = p.human_comp, mc = p.model_comp;
   const int nh = p.comps[hc].size();
@@ -85,31 +96,244 @@ void Solve(const Program& p, const ir::Model& h, int m, PlannerModel& pm) {
   }
   pm.iterations = sweep;
   pm.residual = change;
-  pm.policy.assign(static_cast<size_t>(S) * nh, 0.0);
+  // The tasks are in TaskIndex order: the factors are the last components.
+  pm.task_policy.assign(tasks.size() * nh, 0.0);
   std::vector<double> q(nh);
-  for (int x = 0; x < S; ++x) {
-    const int t = key(x);
-    for (int a = 0; a < nh; ++a) q[a] = Q[static_cast<size_t>(t) * nh + a];
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    for (int a = 0; a < nh; ++a) q[a] = Q[static_cast<size_t>(tasks[i]) * nh + a];
     const std::vector<double> pa = Softmax(q, pm.rationality);
-    std::copy(pa.begin(), pa.end(), pm.policy.begin() + static_cast<size_t>(x) * nh);
+    std::copy(pa.begin(), pa.end(), pm.task_policy.begin() + static_cast<ptrdiff_t>(i * nh));
   }
+}
+
+// The human's POMDP for model m (states: task states in TaskIndex order; actions: the human's;
+// observations: what it sees of the state entered), from `h` as for SolveMdp. z_of[t]: the
+// observation task state t emits.
+ir::Model BuildHumanPomdp(const Program& p, const ir::Model& h, int m, const PlannerModel& pm,
+                          std::vector<int>& z_of, int& num_z) {
+  const std::vector<int> stride = Strides(p);
+  const int S = h.num_states(), R = h.num_actions(), k = static_cast<int>(p.comps.size());
+  const int hc = p.human_comp, mc = p.model_comp, nh = p.comps[hc].size();
+  std::vector<int> idx(k);
+  // Representatives: human action 0, model m, node 0, in increasing index = TaskIndex order.
+  std::vector<int> rep, task_of(S);
+  for (int x = 0; x < S; ++x) {
+    Decode(p, stride, x, idx.data());
+    task_of[x] = TaskIndex(p, idx.data());
+    bool is_rep = idx[hc] == 0 && (mc < 0 || idx[mc] == m) && (p.node_comp < 0 || idx[p.node_comp] == 0);
+    if (is_rep) rep.push_back(x);
+  }
+  const int T = static_cast<int>(rep.size());
+  ir::Model out;
+  out.name = p.name + "." + p.model_names[m];
+  out.format = "ipomdp";
+  out.discount = pm.discount;
+  out.actions = p.comps[hc].labels;
+  num_z = 1;
+  for (int c : pm.observes) num_z *= p.comps[c].size();
+  z_of.assign(T, 0);
+  out.states.reserve(T);
+  for (int t = 0; t < T; ++t) {
+    Decode(p, stride, rep[t], idx.data());
+    z_of[t] = HumanObservation(p, pm, idx.data());
+    std::string name;
+    for (int c = 0; c < k; ++c)
+      if (p.comps[c].kind == Component::kFactor && p.comps[c].size() > 1)
+        name += (name.empty() ? "" : "/") + p.comps[c].labels[idx[c]];
+    out.states.push_back(name.empty() ? "s" + std::to_string(t) : name);
+  }
+  for (int z = 0; z < num_z; ++z) {
+    std::string name;
+    int rest = z;
+    for (size_t i = pm.observes.size(); i-- > 0;) {
+      const Component& c = p.comps[pm.observes[i]];
+      name = c.labels[rest % c.size()] + (name.empty() ? "" : "/") + name;
+      rest /= c.size();
+    }
+    out.observations.push_back(name.empty() ? "none" : name);
+  }
+  out.R = Eigen::MatrixXd::Zero(T, nh);
+  for (int a = 0; a < nh; ++a) {
+    std::vector<Eigen::Triplet<double, int32_t>> trip, obs;
+    for (int t = 0; t < T; ++t) {
+      const int x = rep[t] + a * stride[hc];
+      for (int r = 0; r < R; ++r) {
+        if (pm.assume[r] == 0.0) continue;
+        out.R(t, a) += pm.assume[r] * h.R(x, r);
+        for (ir::SparseMatrix::InnerIterator it(h.T[r], x); it; ++it)
+          trip.emplace_back(t, task_of[it.col()], pm.assume[r] * it.value());
+      }
+      obs.emplace_back(t, z_of[t], 1.0);
+    }
+    ir::SparseMatrix Ta(T, T), Oa(T, num_z);
+    Ta.setFromTriplets(trip.begin(), trip.end());
+    Oa.setFromTriplets(obs.begin(), obs.end());
+    out.T.push_back(std::move(Ta));
+    out.O.push_back(std::move(Oa));
+  }
+  // The human's start belief: the task part of the start of model m.
+  out.start = Eigen::VectorXd::Zero(T);
+  for (int x = 0; x < S; ++x) {
+    if (h.start(x) == 0.0) continue;
+    Decode(p, stride, x, idx.data());
+    if (mc < 0 || idx[mc] == m) out.start(task_of[x]) += h.start(x);
+  }
+  const double sum = out.start.sum();
+  if (sum > 0) out.start /= sum;
+  return out;
+}
+
+// Without a solver (sema on its own: tests, fuzzing): the QMDP vectors, Q_MDP(., a) per action
+// of the human's POMDP with its observations ignored, an upper bound on V_H.
+diag::Expected<PlannerSolution> QmdpSolution(const ir::Model& h) {
+  const int S = h.num_states(), A = h.num_actions();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(S);
+  std::vector<Eigen::VectorXd> q(A, Eigen::VectorXd::Zero(S));
+  const double scale = std::max(1.0, h.R.cwiseAbs().maxCoeff());
+  const double tolerance = 1e-12 * scale * (1.0 - h.discount) / std::max(h.discount, 1e-12);
+  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+    for (int a = 0; a < A; ++a) q[a] = h.R.col(a) + h.discount * (h.T[a] * v);
+    Eigen::VectorXd next = q[0];
+    for (int a = 1; a < A; ++a) next = next.cwiseMax(q[a]);
+    const double change = (next - v).cwiseAbs().maxCoeff();
+    v = next;
+    if (change <= tolerance) break;
+  }
+  PlannerSolution out;
+  out.vectors = q;
+  out.solver = "QMDP vectors (no POMDP solver: sema on its own)";
+  out.lower = out.upper = v.dot(h.start);
+  return out;
 }
 
 }  // namespace
 
-std::optional<diag::Diagnostic> PlanHumanModels(Program& p) {
+int TaskIndex(const Program& p, const int* idx) {
+  int t = 0;
+  for (size_t c = 0; c < p.comps.size(); ++c)
+    if (p.comps[c].kind == Component::kFactor) t = t * p.comps[c].size() + idx[c];
+  return t;
+}
+
+int HumanObservation(const Program& p, const PlannerModel& pm, const int* idx) {
+  int z = 0;
+  for (int c : pm.observes) z = z * p.comps[c].size() + idx[c];
+  return z;
+}
+
+void BuildController(const ir::Model& h, const std::vector<int>& z_of, int num_z,
+                     const std::vector<Eigen::VectorXd>& vectors, PlannerModel& pm) {
+  const int S = h.num_states(), A = h.num_actions();
+  const auto value = [&](const Eigen::VectorXd& b) {
+    double best = -INFINITY;
+    for (const auto& v : vectors) best = std::max(best, v.dot(b));
+    return vectors.empty() ? 0.0 : best;
+  };
+  std::vector<Eigen::VectorXd> beliefs{h.start};
+  pm.beliefs_reached = 1;
+  pm.merge_distance = 0;
+  // The node of belief b: an equal one's, a new one while there is room, else the nearest.
+  const auto node_of = [&](const Eigen::VectorXd& b) {
+    int nearest = 0;
+    double d_min = INFINITY;
+    for (size_t n = 0; n < beliefs.size(); ++n) {
+      const double d = (beliefs[n] - b).lpNorm<1>();
+      if (d < d_min) d_min = d, nearest = static_cast<int>(n);
+    }
+    if (d_min <= kSameBelief) return nearest;
+    ++pm.beliefs_reached;
+    if (static_cast<int>(beliefs.size()) < kMaxControllerNodes) {
+      beliefs.push_back(b);
+      return static_cast<int>(beliefs.size()) - 1;
+    }
+    pm.merge_distance = std::max(pm.merge_distance, d_min);
+    return nearest;
+  };
+  std::vector<std::vector<double>> q_rows;
+  pm.node_next.clear();
+  Eigen::VectorXd pred(S), bz(S);
+  for (size_t n = 0; n < beliefs.size(); ++n) {
+    std::vector<double> q(A, 0.0);
+    for (int a = 0; a < A; ++a) {
+      const Eigen::VectorXd b = beliefs[n];  // a copy: node_of may grow `beliefs`
+      pred.setZero();
+      for (int s = 0; s < S; ++s) {
+        if (b(s) == 0.0) continue;
+        for (ir::SparseMatrix::InnerIterator it(h.T[a], s); it; ++it) pred(it.col()) += b(s) * it.value();
+      }
+      q[a] = h.R.col(a).dot(b);
+      for (int z = 0; z < num_z; ++z) {
+        double pz = 0;
+        int consistent = 0;
+        for (int s = 0; s < S; ++s)
+          if (z_of[s] == z) {
+            bz(s) = pred(s);
+            pz += pred(s);
+            ++consistent;
+          } else {
+            bz(s) = 0.0;
+          }
+        if (consistent == 0) {  // nothing emits z: the human never sees it
+          pm.node_next.push_back(static_cast<int>(n));
+          continue;
+        }
+        if (pz > 0) {
+          bz /= pz;
+          q[a] += pm.discount * pz * value(bz);
+        } else {
+          // What the human's model calls impossible (the robot did not act as assumed): it
+          // starts over from what it sees, every state consistent with it alike.
+          for (int s = 0; s < S; ++s) bz(s) = z_of[s] == z ? 1.0 / consistent : 0.0;
+        }
+        pm.node_next.push_back(node_of(bz));
+      }
+    }
+    q_rows.push_back(std::move(q));
+  }
+  pm.nodes = static_cast<int>(beliefs.size());
+  pm.human_observations = num_z;
+  pm.node_policy.clear();
+  for (const auto& q : q_rows) {
+    const std::vector<double> pa = Softmax(q, pm.rationality);
+    pm.node_policy.insert(pm.node_policy.end(), pa.begin(), pa.end());
+  }
+}
+
+std::optional<diag::Diagnostic> PlanHumanModels(Program& p, const PlannerSolver& solve) {
+  // The task dynamics with the human's reward. The human's next action is drawn uniformly there
+  // (every planner still unsolved); the human's problem reads only the task part of each
+  // successor, so that choice does not matter.
+  Program human = p;
   for (size_t m = 0; m < p.planners.size(); ++m) {
     if (!p.planners[m]) continue;
     PlannerModel& pm = *p.planners[m];
-    // The task dynamics with the human's reward. The human's next action is drawn uniformly
-    // there (or by a planner solved before this one); Solve reads only the task part of each
-    // successor, so that choice does not matter. The discount is the planner's own (Solve's).
-    Program human = p;
     human.rewards = pm.rewards;
     diag::Sink scratch;  // its warnings are the robot model's, reported when that is lowered
     auto h = LowerProgram(human, scratch);
     if (!h) return h.take_error();
-    Solve(p, *h, static_cast<int>(m), pm);
+    if (!pm.partial) {
+      SolveMdp(p, *h, static_cast<int>(m), pm);
+      continue;
+    }
+    const std::string what = "planner model '" + p.model_names[m] + "' of '" + p.human_name + "'";
+    std::vector<int> z_of;
+    int num_z = 1;
+    ir::Model pomdp = BuildHumanPomdp(p, *h, static_cast<int>(m), pm, z_of, num_z);
+    pm.task_states = pomdp.num_states();
+    auto solution = solve ? solve(pomdp, what) : QmdpSolution(pomdp);
+    if (!solution) return solution.take_error();
+    pm.solver = solution->solver;
+    pm.lower = solution->lower;
+    pm.upper = solution->upper;
+    BuildController(pomdp, z_of, num_z, solution->vectors, pm);
+  }
+  if (p.node_comp >= 0) {
+    int nodes = 1;
+    for (const auto& pm : p.planners)
+      if (pm && pm->partial) nodes = std::max(nodes, pm->nodes);
+    Component& c = p.comps[p.node_comp];
+    c.labels.clear();
+    for (int n = 0; n < nodes; ++n) c.labels.push_back("n" + std::to_string(n));
   }
   return std::nullopt;
 }

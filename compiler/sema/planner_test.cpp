@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -142,6 +143,151 @@ TEST(Planner, TheAssumedRobotActionDrivesTheHumansPlan) {
   EXPECT_NEAR(HumanNext(*m, 0, StateNamed(*m, "rest", false), "rest"), 0.5, 1e-9);
 }
 
+TEST(Planner, APlannerThatObservesEveryFactorIsTheFullyObservedOne) {
+  std::string text = kLight;
+  text.replace(text.find("discount 0.8"), 12, "discount 0.8\n    observe lit");
+  auto seeing = LowerText(text), plain = LowerText(kLight);
+  ASSERT_TRUE(seeing.ok()) << diag::Render(seeing.error());
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(ir::ModelHash(*seeing), ir::ModelHash(*plain));
+}
+
+// A door the human cannot see: it opens (false -> true) with probability 0.3 a step and stays
+// open with 0.9, whatever anyone does. The human sees a bell that rings (true) with probability
+// 0.8 when the door is open and 0.2 when it is shut, drawn from the door's value before the
+// step. Opening pays 1 on an open door and -1 on a shut one; with discount 0 the human's
+// Q(b, open) = 2 P_b(door) - 1 and Q(b, hold) = 0, whatever the solver's vectors.
+const std::string kDoor = R"(model door
+discount 0.9
+param rationality = 3.0
+state door : bool
+state bell : bool
+agent robot { actions wait, act }
+agent human {
+  actions open, hold
+  model guesser plans {
+    observe bell
+    reward {
+      when human == open and door -> 1
+      when human == open and not door -> -1
+      otherwise -> 0
+    }
+    rationality rationality
+    assume robot wait
+    discount 0
+  }
+}
+transition door {
+  when door -> {true: 0.9, false: 0.1}
+  otherwise -> {true: 0.3, false: 0.7}
+}
+transition bell {
+  when door -> {true: 0.8, false: 0.2}
+  otherwise -> {true: 0.2, false: 0.8}
+}
+observe human, door, bell
+reward r {
+  when door -> 1
+}
+start door = false
+start bell = false
+start human = hold
+)";
+
+diag::Expected<ir::Model> LowerWithSolver(const std::string& text, ir::Model* pomdp) {
+  auto file = parse::ipomdp::Parse(std::make_shared<const diag::SourceFile>("m.ipomdp", text));
+  if (!file) return file.take_error();
+  LowerOptions opts;
+  opts.solve_planner = [pomdp](const ir::Model& h, const std::string&) -> diag::Expected<PlannerSolution> {
+    *pomdp = h;
+    PlannerSolution s;
+    s.vectors.push_back(Eigen::VectorXd::Zero(h.num_states()));
+    s.solver = "a test's";
+    return s;
+  };
+  diag::Sink sink;
+  return Lower(*file, opts, sink);
+}
+
+int StateNamed(const ir::Model& m, const std::string& name) {
+  for (int s = 0; s < m.num_states(); ++s)
+    if (m.states[s] == name) return s;
+  ADD_FAILURE() << "no state " << name;
+  return 0;
+}
+
+TEST(Planner, APartiallyObservedHumansControllerNodeTracksItsBelief) {
+  ir::Model pomdp;
+  auto m = LowerWithSolver(kDoor, &pomdp);
+  ASSERT_TRUE(m.ok()) << diag::Render(m.error());
+  // The human's own POMDP: task states (door, bell), door-major; it sees the bell.
+  ASSERT_EQ(pomdp.num_states(), 4);
+  ASSERT_EQ(pomdp.num_observations(), 2);
+  EXPECT_NEAR(pomdp.T[0].coeff(0, 3), 0.3 * 0.2, 1e-15);  // shut, quiet -> open, ringing
+  EXPECT_NEAR(pomdp.T[1].coeff(2, 1), 0.1 * 0.8, 1e-15);  // open, quiet -> shut, ringing
+  // The human's belief over (door, bell) by hand: the step, then what it sees.
+  const double p_door[2] = {0.3, 0.9}, p_bell[2] = {0.2, 0.8};
+  std::array<double, 4> b{1, 0, 0, 0};  // the start: shut and quiet
+  const auto update = [&](int seen_bell) {
+    std::array<double, 4> n{};
+    for (int d = 0; d < 2; ++d)
+      for (int bl = 0; bl < 2; ++bl)
+        for (int d2 = 0; d2 < 2; ++d2) {
+          const double pd = d2 ? p_door[d] : 1 - p_door[d];
+          const double pb = seen_bell ? p_bell[d] : 1 - p_bell[d];
+          n[d2 * 2 + seen_bell] += b[d * 2 + bl] * pd * pb;
+        }
+    const double sum = n[0] + n[1] + n[2] + n[3];
+    for (double& x : n) x /= sum;
+    b = n;
+  };
+  const double beta = 3.0;
+  // A walk through the interactive state: at each step the door and bell of the next state.
+  // Breadth first, the beliefs of 5 steps (1 + 2 + ... + 32 of them) fit in kMaxControllerNodes.
+  static_assert(kMaxControllerNodes >= 63, "the walk's beliefs must have nodes of their own");
+  const int walk[][2] = {{1, 1}, {1, 0}, {0, 0}, {1, 1}, {0, 1}};
+  int x = StateNamed(*m, "hold/n0/door0/bell0");
+  int bell = 0;
+  std::vector<std::string> nodes{"n0"};
+  for (const auto& [door2, bell2] : walk) {
+    update(bell);  // the human sees the current bell, then picks its next action
+    const double q_open = 2 * (b[2] + b[3]) - 1;
+    const double expected = std::exp(beta * q_open) / (std::exp(beta * q_open) + 1.0);
+    double open = 0, total = 0;
+    std::string next_node;
+    for (ir::SparseMatrix::InnerIterator it(m->T[0], x); it; ++it) {
+      total += it.value();
+      const std::string& name = m->states[it.col()];
+      if (name.rfind("open/", 0) == 0) open += it.value();
+      const std::string node = name.substr(name.find('/') + 1, name.find('/', name.find('/') + 1) - name.find('/') - 1);
+      if (next_node.empty()) next_node = node;
+      EXPECT_EQ(node, next_node) << "the next node is one, whatever the next state";
+    }
+    EXPECT_NEAR(total, 1.0, 1e-12);
+    EXPECT_NEAR(open, expected, 1e-12) << "after " << nodes.size() << " steps, P(door) " << b[2] + b[3];
+    nodes.push_back(next_node);
+    x = StateNamed(*m, "hold/" + next_node + "/door" + std::to_string(door2) + "/bell" + std::to_string(bell2));
+    bell = bell2;
+  }
+  // Every belief of the walk is a new one: a new node each step.
+  std::sort(nodes.begin(), nodes.end());
+  EXPECT_EQ(std::unique(nodes.begin(), nodes.end()), nodes.end());
+}
+
+TEST(Planner, WithoutASolverAPartiallyObservedHumanPlansOnQmdpVectors) {
+  // sema alone cannot run the compiler's POMDP solvers (the pipeline hands it one); the
+  // controller then reads the QMDP vectors, and info says so. With discount 0 they are R itself.
+  auto m = LowerText(kDoor);
+  ASSERT_TRUE(m.ok()) << diag::Render(m.error());
+  bool said = false;
+  for (const auto& note : m->structure->notes) said = said || note.find("QMDP vectors") != std::string::npos;
+  EXPECT_TRUE(said);
+  ir::Model pomdp;
+  auto with_solver = LowerWithSolver(kDoor, &pomdp);
+  ASSERT_TRUE(with_solver.ok());
+  EXPECT_TRUE(m->T[0].isApprox(with_solver->T[0], 0.0));
+}
+
 TEST(Planner, BadPlannersAreLocatedErrors) {
   const auto with = [](const std::string& from, const std::string& to) {
     std::string t = kLight;
@@ -156,8 +302,7 @@ TEST(Planner, BadPlannersAreLocatedErrors) {
             std::string::npos);
   EXPECT_NE(ErrorOf(with("discount 0.8", "discount 0.8\n    observe lamp")).find("error: unknown state factor 'lamp'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(with("discount 0.8", "discount 0.8\n    observe lit"))
-                .find("error: a planner that sees only part of the state is not supported yet"),
+  EXPECT_NE(ErrorOf(with("discount 0.8", "discount 0.8\n    observe lit, lit")).find("'lit' is observed twice"),
             std::string::npos);
   EXPECT_NE(ErrorOf(with("discount 0.8", "discount 1")).find("a planner's discount must be in [0, 1)"),
             std::string::npos);

@@ -95,9 +95,10 @@ struct CBody {
   bool uses_next = false;
 };
 
-/// One component of the interactive state IS = [M_j x] A_H x S_1 x ... x S_n.
+/// One component of the interactive state IS = [M_j x] A_H x [N_H x] S_1 x ... x S_n (N_H: the
+/// controller node of the planners that see part of the state, sema/planner.hpp).
 struct Component {
-  enum Kind { kModel, kHumanAction, kFactor } kind = kFactor;
+  enum Kind { kModel, kHumanAction, kHumanNode, kFactor } kind = kFactor;
   std::string name;
   ast::Location loc;
   Type type;                        ///< bool, int (range lo..hi) or enum
@@ -124,21 +125,44 @@ struct RewardTerm {
   CBody body;
 };
 
-/// A model that plans (`model m plans { ... }`, an intentional model): the human's own problem,
-/// a fully observed MDP over the task state with the robot's action as the human assumes it,
-/// solved while lowering (sema/planner.hpp). Its policy is P(a_H' | s) proportional to
-/// exp(rationality * Q_H(s, a_H')).
+/// A model that plans (`model m plans { ... }`, an intentional model): the human's own problem
+/// over the task state with the robot's action as the human assumes it, solved before lowering
+/// (sema/planner.hpp). A planner that sees the whole state solves an MDP, and its policy is
+/// P(a_H' | s) proportional to exp(rationality * Q_H(s, a_H')); one that sees part of it (`observe`)
+/// solves a POMDP, and its policy is a controller whose node joins the interactive state.
 struct PlannerModel {
   ast::Location loc;
   std::vector<RewardTerm> rewards;  ///< the human's own reward (never reads the robot's action)
   double rationality = 1.0;         ///< the softmax's inverse temperature (0: uniform)
   double discount = 0.95;           ///< the human's discount (below 1)
   std::vector<double> assume;       ///< P(robot action) as the human assumes it, per robot action
-  /// Filled by PlanHumanModels: P(a_H' | IS state), row-major (IS states x human actions).
-  std::vector<double> policy;
-  int task_states = 0;   ///< states of the human's MDP (IS states of this model, one human action)
+  /// The factors the human sees (`observe`, in component order); empty: every factor.
+  std::vector<int> observes;
+  ast::Location observe_loc;
+  /// True when `observes` leaves out a factor of more than one value: the human's problem is a
+  /// POMDP and its policy a controller (the fields below the line).
+  bool partial = false;
+
+  /// Filled by PlanHumanModels. Task states: the factors' values, mixed radix in component
+  /// order (the interactive state without the human's action, node and model).
+  int task_states = 0;
+  /// Sees everything: P(a_H' | task state), row-major (task states x human actions).
+  std::vector<double> task_policy;
   int iterations = 0;    ///< value-iteration sweeps
   double residual = 0;   ///< the last sweep's max change of V_H
+
+  /// Sees part: the controller. Node n holds a belief b_n of the human over task states (n = 0:
+  /// its start belief); the human's next action is drawn from node_policy[n'] once it moves to
+  /// n' = node_next[(n * |A_H| + a_H) * |Z_H| + z_H], its action and what it sees (z_H: the
+  /// observed factors' values, mixed radix in `observes` order).
+  int nodes = 1;
+  int human_observations = 1;          ///< |Z_H|
+  std::vector<double> node_policy;     ///< nodes x human actions
+  std::vector<int> node_next;          ///< nodes x human actions x |Z_H|
+  std::string solver;                  ///< the solver of the human's POMDP, as the pipeline ran it
+  double lower = 0, upper = 0;         ///< its bounds at the human's start belief
+  int beliefs_reached = 0;             ///< distinct beliefs reached from the start (before the cap)
+  double merge_distance = 0;           ///< largest L1 distance of a belief sent to a kept node
 };
 
 struct Program {
@@ -150,6 +174,7 @@ struct Program {
   std::vector<EnumSet> enum_sets;
   std::vector<Component> comps;
   int model_comp = -1, human_comp = -1;
+  int node_comp = -1;  ///< the human's controller node (kHumanNode), when a planner sees part of the state
   std::string robot_name, human_name;
   std::vector<std::string> robot_actions;  ///< IR action names
   /// Per component: how it changes. For factors: the transition (empty = keeps its value).

@@ -243,6 +243,19 @@ class Resolver {
       }
       p_.human_comp = static_cast<int>(p_.comps.size());
       p_.comps.push_back(std::move(hc));
+      // The controller node of the planners that see part of the state: one value until
+      // PlanHumanModels has built their controllers (sema/planner.hpp).
+      for (const auto& m : human->models)
+        if (m.planner && !m.planner->observes.empty() && p_.node_comp < 0) {
+          Component nc;
+          nc.kind = Component::kHumanNode;
+          nc.name = human->name.text + "_node";
+          nc.loc = m.loc;
+          nc.type = Type{Type::kInt};
+          nc.labels = {"n0"};
+          p_.node_comp = static_cast<int>(p_.comps.size());
+          p_.comps.push_back(std::move(nc));
+        }
     }
     for (auto& c : factor_comps_) p_.comps.push_back(std::move(c));
     factor_comps_.clear();
@@ -332,21 +345,27 @@ class Resolver {
     }
   }
 
-  // `model m plans { ... }`: the human's own reward, rationality, discount and assumption about
-  // the robot. What it observes: the whole state (a partial view is not built yet).
+  // `model m plans { ... }`: the human's own reward, rationality, discount, assumption about the
+  // robot, and what it sees (the whole state without `observe`).
   PlannerModel ResolvePlanner(const ast::AgentModel& m) {
     const ast::Planner& a = *m.planner;
     PlannerModel pm;
     pm.loc = m.loc;
     const std::string who = "planner model '" + m.name.text + "'";
+    std::vector<char> seen(p_.comps.size(), 0);
     for (const auto& o : a.observes) {
       const int c = scope_.ComponentByName(o.text);
       if (c < 0 || p_.comps[c].kind != Component::kFactor)
         FailUnknown(o, "state factor", scope_.ComponentNames());
+      if (seen[c]) Fail(o.loc, "'" + o.text + "' is observed twice by " + who);
+      seen[c] = 1;
     }
-    if (!a.observes.empty())
-      Fail(a.observe_loc, "a planner that sees only part of the state is not supported yet (its policy graph "
-                          "would join the interactive state); omit 'observe' for a planner that sees the whole state");
+    pm.observe_loc = a.observe_loc;
+    for (size_t c = 0; c < p_.comps.size(); ++c) {
+      if (p_.comps[c].kind != Component::kFactor) continue;
+      if (seen[c]) pm.observes.push_back(static_cast<int>(c));
+      else if (!a.observes.empty() && p_.comps[c].size() > 1) pm.partial = true;
+    }
     if (!a.reward) Fail(m.name.loc, who + " has no 'reward': a planner needs its own reward");
     {
       const std::string why = "the reward of " + who + " reads '" + p_.robot_name +
@@ -466,7 +485,7 @@ class Resolver {
       p_.start[c] = compiler_.CompileBody(b, Ctx::kConst, c, false);
     }
     for (size_t c = 0; c < p_.comps.size(); ++c) {
-      if (p_.comps[c].kind == Component::kModel || p_.start[c]) continue;
+      if (p_.comps[c].kind == Component::kModel || p_.comps[c].kind == Component::kHumanNode || p_.start[c]) continue;
       Fail(p_.comps[c].loc, "no start distribution for '" + p_.comps[c].name + "'; add e.g. 'start " +
                                 p_.comps[c].name + " = uniform'");
     }
