@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "ir/dump.hpp"
@@ -69,7 +70,9 @@ diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std
   for (const auto& v : result->value_function.vectors) out.vectors.push_back(v.values);
   out.lower = result->stats.lower.value_or(0.0);
   out.upper = result->stats.upper.value_or(out.lower);
-  out.solver = "sarsop to a gap of " + ir::FormatDouble(o.point.precision) +
+  char gap[32];
+  std::snprintf(gap, sizeof gap, "%.3g", o.point.precision);
+  out.solver = std::string("sarsop to a gap of ") + gap +
                (result->stats.timed_out ? " (cut at " + ir::FormatDouble(kPlannerSeconds) + " s)" : std::string()) +
                ", " + std::to_string(out.vectors.size()) + " vectors";
   return out;

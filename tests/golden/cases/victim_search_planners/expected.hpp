@@ -3,7 +3,7 @@
 //   compiler:        ipomdpc 0.1.0 (table ABI 2)
 //   input hash:      8441677173881243f439aac7ee339e5a7080fcaf5ccc72bfb5deb6df75f2d966 (SHA-256 of the canonical model and options)
 //   solver:          sarsop
-//   level 0:         model 'novice' plans (level 0): a POMDP of 20 states x 2 actions x 2 observations (it sees victim), discount 0.9, assuming robot {follow: 1}; sarsop to a gap of 0.5000000000000001, 165 vectors, bounds [14.56698956, 15.06355831] at its start belief; a controller of 64 node(s) (beliefs reached from the start: 238, the rest sent to the nearest node, L1 distance up to 0.2176317076); P(a'|n) proportional to exp(0.5 Q_H(n, a'))
+//   level 0:         model 'novice' plans (level 0): a POMDP of 20 states x 2 actions x 2 observations (it sees victim), discount 0.9, assuming robot {follow: 1}; sarsop to a gap of 0.5, 165 vectors, bounds [14.56698956, 15.06355831] at its start belief; a controller of 64 node(s) (beliefs reached from the start: 238, the rest sent to the nearest node, L1 distance up to 0.2176317076); P(a'|n) proportional to exp(0.5 Q_H(n, a'))
 //   level 0:         model 'intermediate' plans (level 0): a fully observed MDP of 20 states x 2 actions, discount 0.9, assuming robot {follow: 1}; value iteration, 267 sweeps (last change 1.051603249e-12); P(a'|s) proportional to exp(2 Q_H(s, a'))
 //   level 0:         model 'expert' plans (level 0): a fully observed MDP of 20 states x 2 actions, discount 0.9, assuming robot {follow: 1}; value iteration, 267 sweeps (last change 1.051603249e-12); P(a'|s) proportional to exp(8 Q_H(s, a'))
 //   level 1:         the robot's POMDP over those models (this graph)
