@@ -532,17 +532,25 @@ class Lowerer {
               Num(pm.lower) + ", " + Num(pm.upper) + "] at its start belief; a controller of " +
               std::to_string(pm.nodes) + " node(s) (beliefs reached from the start: " +
               std::to_string(pm.beliefs_reached) +
-              (pm.beliefs_reached > pm.nodes ? ", the rest sent to the nearest node, L1 distance up to " +
-                                                   Num(pm.merge_distance)
-                                             : std::string()) +
-              "); P(a'|n) proportional to exp(" + Num(pm.rationality) + " Q_H(n, a'))");
+              (pm.beliefs_reached > pm.nodes_before_merging
+                   ? ", the first " + std::to_string(pm.nodes_before_merging) +
+                         " kept, the rest sent to the nearest, L1 distance up to " + Num(pm.merge_distance)
+                   : std::string()) +
+              (pm.nodes < pm.nodes_before_merging
+                   ? "; equivalent nodes merged: " + std::to_string(pm.nodes_before_merging) + " to " +
+                         std::to_string(pm.nodes)
+                   : std::string()) +
+              "); P(a'|n) proportional to exp(" + Num(pm.rationality) + " Q_H(n, a')), worth " +
+              Num(pm.policy_value) + " at its start belief (exact evaluation)");
           continue;
         }
         st.notes.push_back("model '" + p_.model_names[j] + "' plans (level 0): a fully observed MDP of " +
                            std::to_string(pm.task_states) + " states x " + std::to_string(h.size()) +
                            " actions, discount " + Num(pm.discount) + ", assuming " + p_.robot_name + " {" + assume +
                            "}; value iteration, " + std::to_string(pm.iterations) + " sweeps (last change " +
-                           Num(pm.residual) + "); P(a'|s) proportional to exp(" + Num(pm.rationality) + " Q_H(s, a'))");
+                           Num(pm.residual) + "); P(a'|s) proportional to exp(" + Num(pm.rationality) +
+                           " Q_H(s, a')), worth " + Num(pm.policy_value) +
+                           " at its start belief (exact evaluation; the optimum " + Num(pm.optimal_value) + ")");
       }
     }
     std::string sp, constants;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "ir/model.hpp"
 #include "sema/lower.hpp"
@@ -41,7 +42,7 @@ void Decode(const Program& p, const std::vector<int>& stride, int x, int* idx) {
 
 // The human's MDP for model m, solved; fills pm.task_policy. `h` is the interactive state as
 // lowered with the human's reward (every human action component uniform).
-void SolveMdp(const Program& p, const ir::Model& h, int m, PlannerModel& pm) {
+void SolveMdp(const Program& p, const ir::Model& h, int m, PlannerModel& pm, std::vector<double>& task_values) {
   const std::vector<int> stride = Strides(p);
   const int S = h.num_states(), A = static_cast<int>(h.actions.size());
   const int hc = p.human_comp, mc = p.model_comp;
@@ -96,6 +97,8 @@ void SolveMdp(const Program& p, const ir::Model& h, int m, PlannerModel& pm) {
   }
   pm.iterations = sweep;
   pm.residual = change;
+  task_values.clear();
+  for (int t : tasks) task_values.push_back(V[t]);
   // The tasks are in TaskIndex order: the factors are the last components.
   pm.task_policy.assign(tasks.size() * nh, 0.0);
   std::vector<double> q(nh);
@@ -183,6 +186,91 @@ ir::Model BuildHumanPomdp(const Program& p, const ir::Model& h, int m, const Pla
   return out;
 }
 
+// Merges the controller's equivalent nodes (Moore's partition refinement): nodes with the same
+// action distribution whose successors, per action and observation, are equivalent. Node 0
+// stays the start; the others are numbered by their first member. Fills pm.nodes, node_policy,
+// node_next (from the per-node successors in pm.node_next, `edges` per node) and
+// nodes_before_merging.
+void Minimize(const std::vector<std::vector<double>>& rows, int edges, PlannerModel& pm) {
+  const int n = static_cast<int>(rows.size());
+  std::vector<int> cls(n);
+  size_t classes = 0;
+  {
+    std::map<std::vector<double>, int> first;
+    for (int i = 0; i < n; ++i) cls[i] = first.emplace(rows[i], static_cast<int>(first.size())).first->second;
+    classes = first.size();
+  }
+  for (;;) {
+    std::map<std::vector<int>, int> first;
+    std::vector<int> next(n);
+    for (int i = 0; i < n; ++i) {
+      std::vector<int> key{cls[i]};
+      for (int e = 0; e < edges; ++e) key.push_back(cls[pm.node_next[static_cast<size_t>(i) * edges + e]]);
+      next[i] = first.emplace(std::move(key), static_cast<int>(first.size())).first->second;
+    }
+    cls = std::move(next);
+    if (first.size() == classes) break;  // refining split no class: stable
+    classes = first.size();
+  }
+  // Classes numbered by their first member: the start's class is 0.
+  std::vector<int> number(n, -1), member;
+  for (int i = 0; i < n; ++i)
+    if (number[cls[i]] < 0) {
+      number[cls[i]] = static_cast<int>(member.size());
+      member.push_back(i);
+    }
+  std::vector<int> next;
+  std::vector<double> policy;
+  for (int i : member) {
+    policy.insert(policy.end(), rows[i].begin(), rows[i].end());
+    for (int e = 0; e < edges; ++e) next.push_back(number[cls[pm.node_next[static_cast<size_t>(i) * edges + e]]]);
+  }
+  pm.nodes_before_merging = n;
+  pm.nodes = static_cast<int>(member.size());
+  pm.node_policy = std::move(policy);
+  pm.node_next = std::move(next);
+}
+
+// The value at the start belief of the human's stochastic policy in its own problem `h` (the
+// task states; PlannerModel::policy_value): at node n (always 0 when it sees everything) in task
+// state t it draws a from its row, and moves to next(n, a, z(t')) with the task state t' entered.
+// Evaluated by sweeps to 1e-12 of the reward scale.
+double EvaluateHumanPolicy(const ir::Model& h, const std::vector<int>& z_of, const PlannerModel& pm) {
+  const int S = h.num_states(), A = h.num_actions(), N = pm.partial ? pm.nodes : 1;
+  const auto row = [&](int n, int t) {
+    return pm.partial ? &pm.node_policy[static_cast<size_t>(n) * A] : &pm.task_policy[static_cast<size_t>(t) * A];
+  };
+  const auto next = [&](int n, int a, int t2) {
+    return pm.partial ? pm.node_next[(static_cast<size_t>(n) * A + a) * pm.human_observations + z_of[t2]] : 0;
+  };
+  std::vector<double> v(static_cast<size_t>(N) * S, 0.0), w(v.size());
+  const double g = h.discount;
+  const double scale = std::max(1.0, h.R.cwiseAbs().maxCoeff());
+  const double tolerance = 1e-12 * scale * (1.0 - g) / std::max(g, 1e-12);
+  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+    double change = 0;
+    for (int n = 0; n < N; ++n)
+      for (int t = 0; t < S; ++t) {
+        const double* pa = row(n, t);
+        double x = 0;
+        for (int a = 0; a < A; ++a) {
+          if (pa[a] == 0.0) continue;
+          double e = 0;
+          for (ir::SparseMatrix::InnerIterator it(h.T[a], t); it; ++it)
+            e += it.value() * v[static_cast<size_t>(next(n, a, static_cast<int>(it.col()))) * S + it.col()];
+          x += pa[a] * (h.R(t, a) + g * e);
+        }
+        w[static_cast<size_t>(n) * S + t] = x;
+        change = std::max(change, std::fabs(x - v[static_cast<size_t>(n) * S + t]));
+      }
+    v.swap(w);
+    if (change <= tolerance) break;
+  }
+  double value = 0;
+  for (int t = 0; t < S; ++t) value += h.start(t) * v[t];  // node 0
+  return value;
+}
+
 // Without a solver (sema on its own: tests, fuzzing): the QMDP vectors, Q_MDP(., a) per action
 // of the human's POMDP with its observations ignored, an upper bound on V_H.
 diag::Expected<PlannerSolution> QmdpSolution(const ir::Model& h) {
@@ -251,7 +339,9 @@ void BuildController(const ir::Model& h, const std::vector<int>& z_of, int num_z
   };
   std::vector<std::vector<double>> q_rows;
   pm.node_next.clear();
-  Eigen::VectorXd pred(S), bz(S);
+  Eigen::VectorXd pred(S), bz = Eigen::VectorXd::Zero(S);
+  std::vector<std::vector<int>> emitting(num_z);  // the states that emit each observation
+  for (int s = 0; s < S; ++s) emitting[z_of[s]].push_back(s);
   for (size_t n = 0; n < beliefs.size(); ++n) {
     std::vector<double> q(A, 0.0);
     for (int a = 0; a < A; ++a) {
@@ -263,40 +353,27 @@ void BuildController(const ir::Model& h, const std::vector<int>& z_of, int num_z
       }
       q[a] = h.R.col(a).dot(b);
       for (int z = 0; z < num_z; ++z) {
-        double pz = 0;
-        int consistent = 0;
-        for (int s = 0; s < S; ++s)
-          if (z_of[s] == z) {
-            bz(s) = pred(s);
-            pz += pred(s);
-            ++consistent;
-          } else {
-            bz(s) = 0.0;
-          }
-        if (consistent == 0) {  // nothing emits z: the human never sees it
+        const std::vector<int>& emit = emitting[z];
+        if (emit.empty()) {  // nothing emits z: the human never sees it
           pm.node_next.push_back(static_cast<int>(n));
           continue;
         }
-        if (pz > 0) {
-          bz /= pz;
-          q[a] += pm.discount * pz * value(bz);
-        } else {
-          // What the human's model calls impossible (the robot did not act as assumed): it
-          // starts over from what it sees, every state consistent with it alike.
-          for (int s = 0; s < S; ++s) bz(s) = z_of[s] == z ? 1.0 / consistent : 0.0;
-        }
+        double pz = 0;
+        for (int s : emit) pz += pred(s);
+        // What the human's model calls impossible (the robot did not act as assumed): it starts
+        // over from what it sees, every state consistent with it alike.
+        for (int s : emit) bz(s) = pz > 0 ? pred(s) / pz : 1.0 / static_cast<double>(emit.size());
+        if (pz > 0) q[a] += pm.discount * pz * value(bz);
         pm.node_next.push_back(node_of(bz));
+        for (int s : emit) bz(s) = 0.0;
       }
     }
     q_rows.push_back(std::move(q));
   }
-  pm.nodes = static_cast<int>(beliefs.size());
   pm.human_observations = num_z;
-  pm.node_policy.clear();
-  for (const auto& q : q_rows) {
-    const std::vector<double> pa = Softmax(q, pm.rationality);
-    pm.node_policy.insert(pm.node_policy.end(), pa.begin(), pa.end());
-  }
+  std::vector<std::vector<double>> rows;
+  for (const auto& q : q_rows) rows.push_back(Softmax(q, pm.rationality));
+  Minimize(rows, A * num_z, pm);
 }
 
 std::optional<diag::Diagnostic> PlanHumanModels(Program& p, const PlannerSolver& solve) {
@@ -311,14 +388,18 @@ std::optional<diag::Diagnostic> PlanHumanModels(Program& p, const PlannerSolver&
     diag::Sink scratch;  // its warnings are the robot model's, reported when that is lowered
     auto h = LowerProgram(human, scratch);
     if (!h) return h.take_error();
-    if (!pm.partial) {
-      SolveMdp(p, *h, static_cast<int>(m), pm);
-      continue;
-    }
-    const std::string what = "planner model '" + p.model_names[m] + "' of '" + p.human_name + "'";
     std::vector<int> z_of;
     int num_z = 1;
     ir::Model pomdp = BuildHumanPomdp(p, *h, static_cast<int>(m), pm, z_of, num_z);
+    if (!pm.partial) {
+      std::vector<double> values;
+      SolveMdp(p, *h, static_cast<int>(m), pm, values);
+      pm.optimal_value = 0;
+      for (int t = 0; t < pomdp.num_states(); ++t) pm.optimal_value += pomdp.start(t) * values[t];
+      pm.policy_value = EvaluateHumanPolicy(pomdp, z_of, pm);
+      continue;
+    }
+    const std::string what = "planner model '" + p.model_names[m] + "' of '" + p.human_name + "'";
     pm.task_states = pomdp.num_states();
     auto solution = solve ? solve(pomdp, what) : QmdpSolution(pomdp);
     if (!solution) return solution.take_error();
@@ -326,6 +407,7 @@ std::optional<diag::Diagnostic> PlanHumanModels(Program& p, const PlannerSolver&
     pm.lower = solution->lower;
     pm.upper = solution->upper;
     BuildController(pomdp, z_of, num_z, solution->vectors, pm);
+    pm.policy_value = EvaluateHumanPolicy(pomdp, z_of, pm);
   }
   if (p.node_comp >= 0) {
     int nodes = 1;

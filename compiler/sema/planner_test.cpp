@@ -274,6 +274,57 @@ TEST(Planner, APartiallyObservedHumansControllerNodeTracksItsBelief) {
   EXPECT_EQ(std::unique(nodes.begin(), nodes.end()), nodes.end());
 }
 
+// The resolved program with its planners solved (PlannerModel's statistics).
+Program Planned(const std::string& text, std::vector<Define> defines = {}) {
+  auto file = parse::ipomdp::Parse(std::make_shared<const diag::SourceFile>("m.ipomdp", text));
+  EXPECT_TRUE(file.ok());
+  diag::Sink sink;
+  auto p = Resolve(*file, defines, sink);
+  EXPECT_TRUE(p.ok());
+  NameRangeValues(*p);
+  EXPECT_FALSE(PlanHumanModels(*p).has_value());
+  return std::move(*p);
+}
+
+TEST(Planner, TheHumansPolicyValueIsAnExactEvaluationOfItsSoftmax) {
+  // V_pi of kLight's softmax policy by hand, from the start (not lit), against the optimum.
+  const auto Q = LightQ();
+  const auto p_lit = [](int s, int a) { return a == 0 ? 0.9 : (s ? 0.8 : 0.1); };
+  for (double beta : {0.5, 4.0, 1000.0}) {
+    std::array<double, 2> press{}, V{0, 0};
+    for (int s = 0; s < 2; ++s) press[s] = Softmax({Q[s][0], Q[s][1]}, beta)[0];
+    for (int it = 0; it < 3000; ++it) {
+      std::array<double, 2> n{};
+      for (int s = 0; s < 2; ++s)
+        for (int a = 0; a < 2; ++a)
+          n[s] += (a == 0 ? press[s] : 1 - press[s]) *
+                  ((s == 1 && a == 1 ? 1.0 : 0.0) + 0.8 * (p_lit(s, a) * V[1] + (1 - p_lit(s, a)) * V[0]));
+      V = n;
+    }
+    const Program p = Planned(kLight, {{"rationality", std::to_string(beta)}});
+    const PlannerModel& pm = *p.planners[0];
+    EXPECT_NEAR(pm.policy_value, V[0], 1e-9) << beta;
+    EXPECT_NEAR(pm.optimal_value, std::max(Q[0][0], Q[0][1]), 1e-9);
+    EXPECT_LE(pm.policy_value, pm.optimal_value + 1e-12);
+  }
+  // The door's human, discount 0: one step from the start (shut, quiet), where opening costs 1.
+  const Program door = Planned(kDoor);
+  const double open = std::exp(-3.0) / (std::exp(-3.0) + 1.0);
+  EXPECT_NEAR(door.planners[0]->policy_value, -open, 1e-12);
+}
+
+TEST(Planner, EquivalentControllerNodesAreMerged) {
+  // At rationality 0 every node acts uniformly, so all are equivalent: one node is left, and the
+  // interactive state has no node factor to speak of.
+  const Program uniform = Planned(kDoor, {{"rationality", "0"}});
+  EXPECT_GT(uniform.planners[0]->nodes_before_merging, 1);
+  EXPECT_EQ(uniform.planners[0]->nodes, 1);
+  EXPECT_EQ(uniform.comps[uniform.node_comp].size(), 1);
+  // At rationality 3 the walk's beliefs act differently (the walk test): nothing merges there.
+  const Program sharp = Planned(kDoor);
+  EXPECT_GE(sharp.planners[0]->nodes, 6);
+}
+
 TEST(Planner, WithoutASolverAPartiallyObservedHumanPlansOnQmdpVectors) {
   // sema alone cannot run the compiler's POMDP solvers (the pipeline hands it one); the
   // controller then reads the QMDP vectors, and info says so. With discount 0 they are R itself.
@@ -303,6 +354,8 @@ TEST(Planner, BadPlannersAreLocatedErrors) {
   EXPECT_NE(ErrorOf(with("discount 0.8", "discount 0.8\n    observe lamp")).find("error: unknown state factor 'lamp'"),
             std::string::npos);
   EXPECT_NE(ErrorOf(with("discount 0.8", "discount 0.8\n    observe lit, lit")).find("'lit' is observed twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(with("discount 0.8", "discount 0.8\n    observe human")).find("a planner knows its own action"),
             std::string::npos);
   EXPECT_NE(ErrorOf(with("discount 0.8", "discount 1")).find("a planner's discount must be in [0, 1)"),
             std::string::npos);

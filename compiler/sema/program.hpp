@@ -150,6 +150,11 @@ struct PlannerModel {
   std::vector<double> task_policy;
   int iterations = 0;    ///< value-iteration sweeps
   double residual = 0;   ///< the last sweep's max change of V_H
+  /// Both kinds: the human's softmax policy (or controller) evaluated exactly in its own problem
+  /// at its start belief, beside the optimum V_H there (sees everything: value iteration's; sees
+  /// part: the solver's bounds lower and upper below).
+  double policy_value = 0;
+  double optimal_value = 0;
 
   /// Sees part: the controller. Node n holds a belief b_n of the human over task states (n = 0:
   /// its start belief); the human's next action is drawn from node_policy[n'] once it moves to
@@ -162,6 +167,7 @@ struct PlannerModel {
   std::string solver;                  ///< the solver of the human's POMDP, as the pipeline ran it
   double lower = 0, upper = 0;         ///< its bounds at the human's start belief
   int beliefs_reached = 0;             ///< distinct beliefs reached from the start (before the cap)
+  int nodes_before_merging = 1;        ///< the beliefs kept, before equivalent nodes are merged
   double merge_distance = 0;           ///< largest L1 distance of a belief sent to a kept node
 };
 

@@ -355,6 +355,8 @@ class Resolver {
     std::vector<char> seen(p_.comps.size(), 0);
     for (const auto& o : a.observes) {
       const int c = scope_.ComponentByName(o.text);
+      if (c >= 0 && p_.comps[c].kind == Component::kHumanAction)
+        Fail(o.loc, "a planner knows its own action: its 'observe' lists the state factors it sees");
       if (c < 0 || p_.comps[c].kind != Component::kFactor)
         FailUnknown(o, "state factor", scope_.ComponentNames());
       if (seen[c]) Fail(o.loc, "'" + o.text + "' is observed twice by " + who);
