@@ -45,15 +45,40 @@ ir::ValidateOptions Validation(const LoadOptions& opts) {
   return v;
 }
 
-// The human's POMDP of a planner that sees part of the state (sema/planner.hpp), solved by SARSOP
-// to a gap of kPlannerGap of its value range max|R| / (1 - discount): the gap, not the clock,
-// ends the run (so the result is the same on every machine), within kPlannerSeconds. The lower
+// The human's POMDP of a planner that sees part of the state (sema/planner.hpp). First the exact
+// incremental pruning, for kExactSeconds: a run that converges there is the optimum, the same on
+// every machine. Otherwise SARSOP to a gap of kPlannerGap of the value range max|R| /
+// (1 - discount), within kPlannerSeconds: the gap, not the clock, ends that run too. The lower
 // bound's vectors, which the controller reads, settle long before the upper bound closes (on
-// models/victim_search_planners.ipomdp's novice: 14.567 at this gap, reached in 0.1 s, and 14.574
-// after 10 s aimed at a gap of 1e-4).
+// models/victim_search_planners.ipomdp's novice, where incprune holds 2,526 vectors at horizon 10:
+// 14.567 at this gap, reached in 0.1 s, and 14.574 after 10 s aimed at a gap of 1e-4).
+constexpr double kExactSeconds = 1;
 constexpr double kPlannerGap = 5e-3;
 constexpr double kPlannerSeconds = 20;
+
+diag::Expected<core::SolveResult> RunSolver(const solve::SolverOptions& o, const ir::Model& h) {
+  auto solver = solve::MakeSolver(o);
+  if (!solver) return solver.take_error();
+  return (**solver)(h, core::StopControl(o.time_limit));
+}
+
 diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std::string& what) {
+  sema::PlannerSolution out;
+  const auto take = [&](const core::SolveResult& r) {
+    for (const auto& v : r.value_function.vectors) out.vectors.push_back(v.values);
+  };
+  solve::SolverOptions exact;
+  exact.solver = "incprune";
+  exact.time_limit = kExactSeconds;
+  exact.threads = 1;
+  auto optimum = RunSolver(exact, h);
+  if (optimum && optimum->stats.converged && !optimum->stats.timed_out && !optimum->stats.interrupted) {
+    take(*optimum);
+    out.lower = out.upper = optimum->value_function.ValueAt(h.start);
+    out.solver = "incprune (exact; converged after " + std::to_string(optimum->stats.iterations) + " iterations), " +
+                 std::to_string(out.vectors.size()) + " vectors";
+    return out;
+  }
   double r_max = 0;
   for (int s = 0; s < h.num_states(); ++s)
     for (int a = 0; a < h.num_actions(); ++a) r_max = std::max(r_max, std::fabs(h.R(s, a)));
@@ -62,17 +87,14 @@ diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std
   o.time_limit = kPlannerSeconds;
   o.threads = 1;
   o.point.precision = std::max(1e-12, kPlannerGap * r_max / (1.0 - h.discount));
-  auto solver = solve::MakeSolver(o);
-  if (!solver) return solver.take_error();
-  auto result = (**solver)(h, core::StopControl(o.time_limit));
+  auto result = RunSolver(o, h);
   if (!result) return diag::Error(what + ": its POMDP: " + result.error().message);
-  sema::PlannerSolution out;
-  for (const auto& v : result->value_function.vectors) out.vectors.push_back(v.values);
+  take(*result);
   out.lower = result->stats.lower.value_or(0.0);
   out.upper = result->stats.upper.value_or(out.lower);
   char gap[32];
   std::snprintf(gap, sizeof gap, "%.3g", o.point.precision);
-  out.solver = std::string("sarsop to a gap of ") + gap +
+  out.solver = "incprune did not converge in " + ir::FormatDouble(kExactSeconds) + " s; sarsop to a gap of " + gap +
                (result->stats.timed_out ? " (cut at " + ir::FormatDouble(kPlannerSeconds) + " s)" : std::string()) +
                ", " + std::to_string(out.vectors.size()) + " vectors";
   return out;

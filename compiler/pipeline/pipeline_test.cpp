@@ -48,6 +48,39 @@ TEST(LoadModel, DumpsTheSyntaxTreeAndTheIr) {
   EXPECT_NE(c.error().message.find("no syntax tree"), std::string::npos);
 }
 
+// The novice of victim_search_planners sees part of the state: its POMDP is solved exactly when
+// incprune converges (with the example's calibration: exploring is optimal from every belief)
+// and by SARSOP otherwise (the model's defaults); either way its softmax controller is worth no
+// more than the optimum's upper bound.
+TEST(LoadModel, APartiallyObservedPlannersPomdpIsSolvedExactlyWhereThatConverges) {
+  const std::vector<std::pair<std::string, std::string>> calibration = {
+      {"exploit_gain", "0.04298"},  {"explore_loss", "0.06713"},  {"frontier_loss", "0.02638"},
+      {"find_exploit", "0.009607"}, {"find_explore", "0.02619"},  {"find_frontier", "0.006761"},
+      {"exploit_loss", "0.03222"},  {"explore_gain", "0.06767"},  {"frontier_gain", "0.03255"},
+      {"jump", "0.003278"}};
+  for (bool calibrated : {true, false}) {
+    LoadOptions o;
+    if (calibrated) o.defines = calibration;
+    diag::Sink sink;
+    auto m = LoadModel(support::ModelPath("victim_search_planners.ipomdp"), o, sink);
+    ASSERT_TRUE(m.ok()) << diag::Render(m.error());
+    std::string note;
+    for (const auto& n : m->structure->notes)
+      if (n.rfind("model 'novice' plans", 0) == 0) note = n;
+    ASSERT_FALSE(note.empty());
+    EXPECT_EQ(note.find("incprune (exact; converged") != std::string::npos, calibrated) << note;
+    EXPECT_EQ(note.find("sarsop to a gap") != std::string::npos, !calibrated) << note;
+    const size_t b = note.find("bounds ["), w = note.find("worth ");
+    ASSERT_NE(b, std::string::npos);
+    ASSERT_NE(w, std::string::npos);
+    const double lower = std::stod(note.substr(b + 8));
+    const double upper = std::stod(note.substr(note.find(", ", b) + 2));
+    const double worth = std::stod(note.substr(w + 6));
+    EXPECT_LE(lower, upper + 1e-12);
+    EXPECT_LE(worth, upper + 1e-9) << note;
+  }
+}
+
 TEST(Run, CertifiesAndEmitsOnce) {
   const ir::Model m = support::Tiger95();
   Options o;
