@@ -325,7 +325,8 @@ void BuildController(const ir::Model& h, const std::vector<int>& z_of, int num_z
     int nearest = 0;
     double d_min = INFINITY;
     for (size_t n = 0; n < beliefs.size(); ++n) {
-      const double d = (beliefs[n] - b).lpNorm<1>();
+      double d = 0;  // L1, given up once it is no nearer
+      for (int s = 0; s < S && d < d_min; ++s) d += std::fabs(beliefs[n](s) - b(s));
       if (d < d_min) d_min = d, nearest = static_cast<int>(n);
     }
     if (d_min <= kSameBelief) return nearest;
