@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <cstdio>
 #include <optional>
 
@@ -79,9 +78,7 @@ diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std
                  std::to_string(out.vectors.size()) + " vectors";
     return out;
   }
-  double r_max = 0;
-  for (int s = 0; s < h.num_states(); ++s)
-    for (int a = 0; a < h.num_actions(); ++a) r_max = std::max(r_max, std::fabs(h.R(s, a)));
+  const double r_max = h.R.cwiseAbs().maxCoeff();
   solve::SolverOptions o;
   o.solver = "sarsop";
   o.time_limit = kPlannerSeconds;

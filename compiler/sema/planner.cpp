@@ -40,75 +40,6 @@ void Decode(const Program& p, const std::vector<int>& stride, int x, int* idx) {
   for (size_t c = 0; c < p.comps.size(); ++c) idx[c] = (x / stride[c]) % p.comps[c].size();
 }
 
-// The human's MDP for model m, solved; fills pm.task_policy. `h` is the interactive state as
-// lowered with the human's reward (every human action component uniform).
-void SolveMdp(const Program& p, const ir::Model& h, int m, PlannerModel& pm, std::vector<double>& task_values) {
-  const std::vector<int> stride = Strides(p);
-  const int S = h.num_states(), A = static_cast<int>(h.actions.size());
-  const int hc = p.human_comp, mc = p.model_comp;
-  const int nh = p.comps[hc].size();
-  const auto idx = [&](int x, int c) { return (x / stride[c]) % p.comps[c].size(); };
-  // key(x): the task state of x, as the index of its state with human action 0 and model m.
-  const auto key = [&](int x) {
-    int t = x - idx(x, hc) * stride[hc];
-    if (mc >= 0) t += (m - idx(x, mc)) * stride[mc];
-    return t;
-  };
-  std::vector<int> tasks;  // the human MDP's states
-  for (int x = 0; x < S; ++x)
-    if (key(x) == x) tasks.push_back(x);
-  pm.task_states = static_cast<int>(tasks.size());
-  // Expected reward per (task state, human action), over the robot's assumed actions.
-  std::vector<double> R(static_cast<size_t>(S) * nh, 0.0), V(S, 0.0), Vn(S, 0.0), Q(static_cast<size_t>(S) * nh, 0.0);
-  for (int t : tasks)
-    for (int a = 0; a < nh; ++a)
-      for (int r = 0; r < A; ++r) R[static_cast<size_t>(t) * nh + a] += pm.assume[r] * h.R(t + a * stride[hc], r);
-  const double g = pm.discount;
-  double scale = 1.0;
-  for (double r : R) scale = std::max(scale, std::fabs(r));
-  // Stop when V is within 1e-12 of V_H relative to the reward scale: |V - V*| <= g/(1-g) * change.
-  const double tolerance = 1e-12 * scale * (1.0 - g) / std::max(g, 1e-12);
-  int sweep = 0;
-  double change = 0;
-  for (; sweep < kMaxSweeps; ++sweep) {
-    change = 0;
-    for (int t : tasks) {
-      double best = -INFINITY;
-      for (int a = 0; a < nh; ++a) {
-        const int x = t + a * stride[hc];
-        double q = R[static_cast<size_t>(t) * nh + a];
-        for (int r = 0; r < A; ++r) {
-          if (pm.assume[r] == 0.0) continue;
-          double e = 0;
-          for (ir::SparseMatrix::InnerIterator it(h.T[r], x); it; ++it) e += it.value() * V[key(it.col())];
-          q += g * pm.assume[r] * e;
-        }
-        Q[static_cast<size_t>(t) * nh + a] = q;
-        best = std::max(best, q);
-      }
-      Vn[t] = best;
-      change = std::max(change, std::fabs(best - V[t]));
-    }
-    for (int t : tasks) V[t] = Vn[t];
-    if (change <= tolerance) {
-      ++sweep;
-      break;
-    }
-  }
-  pm.iterations = sweep;
-  pm.residual = change;
-  task_values.clear();
-  for (int t : tasks) task_values.push_back(V[t]);
-  // The tasks are in TaskIndex order: the factors are the last components.
-  pm.task_policy.assign(tasks.size() * nh, 0.0);
-  std::vector<double> q(nh);
-  for (size_t i = 0; i < tasks.size(); ++i) {
-    for (int a = 0; a < nh; ++a) q[a] = Q[static_cast<size_t>(tasks[i]) * nh + a];
-    const std::vector<double> pa = Softmax(q, pm.rationality);
-    std::copy(pa.begin(), pa.end(), pm.task_policy.begin() + static_cast<ptrdiff_t>(i * nh));
-  }
-}
-
 // The human's POMDP for model m (states: task states in TaskIndex order; actions: the human's;
 // observations: what it sees of the state entered), from `h` as for SolveMdp. z_of[t]: the
 // observation task state t emits.
@@ -271,26 +202,34 @@ double EvaluateHumanPolicy(const ir::Model& h, const std::vector<int>& z_of, con
   return value;
 }
 
-// Without a solver (sema on its own: tests, fuzzing): the QMDP vectors, Q_MDP(., a) per action
-// of the human's POMDP with its observations ignored, an upper bound on V_H.
-diag::Expected<PlannerSolution> QmdpSolution(const ir::Model& h) {
+// Q_MDP of the human's problem `h` with its observations ignored: Q(., a) per action, by value
+// iteration until V is within 1e-12 of V_H relative to the reward scale (|V - V*| <= g/(1-g) *
+// change). The policy of a planner that sees everything, and the QMDP vectors of one that sees
+// part when there is no POMDP solver.
+struct MdpSolution {
+  std::vector<Eigen::VectorXd> q;
+  Eigen::VectorXd v;
+  int sweeps = 0;
+  double residual = 0;
+};
+
+MdpSolution SolveHumanMdp(const ir::Model& h) {
   const int S = h.num_states(), A = h.num_actions();
-  Eigen::VectorXd v = Eigen::VectorXd::Zero(S);
-  std::vector<Eigen::VectorXd> q(A, Eigen::VectorXd::Zero(S));
+  MdpSolution out;
+  out.v = Eigen::VectorXd::Zero(S);
+  out.q.assign(A, Eigen::VectorXd::Zero(S));
+  const double g = h.discount;
   const double scale = std::max(1.0, h.R.cwiseAbs().maxCoeff());
-  const double tolerance = 1e-12 * scale * (1.0 - h.discount) / std::max(h.discount, 1e-12);
-  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-    for (int a = 0; a < A; ++a) q[a] = h.R.col(a) + h.discount * (h.T[a] * v);
-    Eigen::VectorXd next = q[0];
-    for (int a = 1; a < A; ++a) next = next.cwiseMax(q[a]);
-    const double change = (next - v).cwiseAbs().maxCoeff();
-    v = next;
-    if (change <= tolerance) break;
+  const double tolerance = 1e-12 * scale * (1.0 - g) / std::max(g, 1e-12);
+  while (out.sweeps < kMaxSweeps) {
+    for (int a = 0; a < A; ++a) out.q[a] = h.R.col(a) + g * (h.T[a] * out.v);
+    Eigen::VectorXd next = out.q[0];
+    for (int a = 1; a < A; ++a) next = next.cwiseMax(out.q[a]);
+    out.residual = (next - out.v).cwiseAbs().maxCoeff();
+    out.v = std::move(next);
+    ++out.sweeps;
+    if (out.residual <= tolerance) break;
   }
-  PlannerSolution out;
-  out.vectors = q;
-  out.solver = "QMDP vectors (no POMDP solver: sema on its own)";
-  out.lower = out.upper = v.dot(h.start);
   return out;
 }
 
@@ -392,17 +331,35 @@ std::optional<diag::Diagnostic> PlanHumanModels(Program& p, const PlannerSolver&
     std::vector<int> z_of;
     int num_z = 1;
     ir::Model pomdp = BuildHumanPomdp(p, *h, static_cast<int>(m), pm, z_of, num_z);
+    pm.task_states = pomdp.num_states();
     if (!pm.partial) {
-      std::vector<double> values;
-      SolveMdp(p, *h, static_cast<int>(m), pm, values);
-      pm.optimal_value = 0;
-      for (int t = 0; t < pomdp.num_states(); ++t) pm.optimal_value += pomdp.start(t) * values[t];
+      const MdpSolution mdp = SolveHumanMdp(pomdp);
+      pm.iterations = mdp.sweeps;
+      pm.residual = mdp.residual;
+      pm.optimal_value = mdp.v.dot(pomdp.start);
+      const int nh = pomdp.num_actions();
+      pm.task_policy.assign(static_cast<size_t>(pm.task_states) * nh, 0.0);
+      std::vector<double> q(nh);
+      for (int t = 0; t < pm.task_states; ++t) {
+        for (int a = 0; a < nh; ++a) q[a] = mdp.q[a](t);
+        const std::vector<double> pa = Softmax(q, pm.rationality);
+        std::copy(pa.begin(), pa.end(), pm.task_policy.begin() + static_cast<ptrdiff_t>(t) * nh);
+      }
       pm.policy_value = EvaluateHumanPolicy(pomdp, z_of, pm);
       continue;
     }
     const std::string what = "planner model '" + p.model_names[m] + "' of '" + p.human_name + "'";
-    pm.task_states = pomdp.num_states();
-    auto solution = solve ? solve(pomdp, what) : QmdpSolution(pomdp);
+    diag::Expected<PlannerSolution> solution = diag::Error("");
+    if (solve) {
+      solution = solve(pomdp, what);
+    } else {  // sema on its own (tests, fuzzing): the QMDP vectors, an upper bound on V_H
+      MdpSolution mdp = SolveHumanMdp(pomdp);
+      PlannerSolution qmdp;
+      qmdp.lower = qmdp.upper = mdp.v.dot(pomdp.start);
+      qmdp.vectors = std::move(mdp.q);
+      qmdp.solver = "QMDP vectors (no POMDP solver: sema on its own)";
+      solution = std::move(qmdp);
+    }
     if (!solution) return solution.take_error();
     pm.solver = solution->solver;
     pm.lower = solution->lower;

@@ -189,8 +189,8 @@ struct Program {
   /// The human's models: one policy P(a_H' | s, a_H) each, with its prior.
   std::vector<CBody> policies;
   /// Per model: set for a planner. Its entry in `policies` is the uniform choice, with which
-  /// PlanHumanModels lowers the human's own problem; once PlannerModel::policy is solved,
-  /// lowering uses that instead.
+  /// PlanHumanModels lowers the human's own problem; once the planner is solved (its
+  /// task_policy or controller), lowering uses that instead.
   std::vector<std::optional<PlannerModel>> planners;
   std::vector<std::string> model_names;
   std::vector<double> model_priors;

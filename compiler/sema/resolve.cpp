@@ -309,7 +309,8 @@ class Resolver {
       if (m.planner) {
         // The human's own problem is lowered with this uniform choice of its next action
         // (PlanHumanModels reads only the task part of each successor); the robot's model is
-        // lowered with the planner's solved policy instead (PlannerModel::policy).
+        // lowered with the planner's solved policy instead (PlannerModel::task_policy or its
+        // controller).
         CBody uniform;
         uniform.loc = m.loc;
         uniform.dist.kind = CDist::kUniform;
