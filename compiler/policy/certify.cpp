@@ -1,5 +1,7 @@
 #include "policy/certify.hpp"
 
+#include <string>
+
 #include "policy/minimize.hpp"
 
 namespace ipomdpc::policy {
@@ -39,6 +41,9 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
       out.graph = std::move(g);
     }
   }
+  // The extraction certified the unmerged graph (`exact`, kept while merged): it stands when the
+  // merged one's evaluation is cut.
+  const bool can_fall_back = merged && out.extract.evaluated;
   if (!merged) {
     out.graph = std::move(exact);
   } else {
@@ -68,6 +73,17 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
     ev = core::Evaluate(m, out.graph, eo);
   }
   auto sense = [&](double v) { return ir::FormatDouble(m.values == ir::Values::kCost ? -v : v); };
+  if (can_fall_back && (!ev || ev->error_bound > 0)) {
+    out.notes += std::string("ipomdpc: note: the merged graph's exact evaluation was cut by ") +
+                 core::StopControl::CauseOf(opts.eval.stop) + "; the unmerged graph (" +
+                 std::to_string(exact.num_nodes()) + " nodes, certified by the extraction) is kept\n";
+    out.graph = std::move(exact);
+    merged = false;
+    out.value_before_merge.reset();
+    core::Evaluation same;
+    same.value_at_start = out.extract.certified_value;
+    ev = same;
+  }
   if (ev && ev->error_bound > 0) {
     // Cut: no certified value, but bounds on it (the values handed on are the extraction's).
     const double lo = ev->value_at_start - ev->error_bound, hi = ev->value_at_start + ev->error_bound;

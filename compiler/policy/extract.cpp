@@ -1,16 +1,19 @@
 #include "policy/extract.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <deque>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "ir/belief.hpp"
 #include "ir/dbn_choice.hpp"
 #include "core/evaluate.hpp"
 #include "core/visits.hpp"
+#include "core/worker_pool.hpp"
 #include "policy/minimize.hpp"
 
 namespace ipomdpc::policy {
@@ -106,7 +109,10 @@ constexpr double kTransposedBytes = 512.0 * 1024 * 1024;
 
 // The belief method: a node per vector reached; successors are the vectors best at the updated
 // beliefs, from the belief at which the node was first reached (breadth-first from b0).
-PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int start_vec) {
+// `stop` (may be null) is polled once a node: past it, the nodes still queued keep their
+// successors at the start node (a valid graph, worth less) and *cut is set.
+PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int start_vec,
+                      const core::StopControl* stop, int threads, bool* cut) {
   const auto& vs = vf.vectors;
   const int K = static_cast<int>(vs.size()), Z = m.num_observations();
   PolicyGraph g;
@@ -135,9 +141,15 @@ PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int sta
     for (int j = 0; j < K; ++j)
       for (size_t s = 0; s < S; ++s) rows[s * K + j] = vs[j].values[static_cast<Eigen::Index>(s)];
   }
-  std::vector<double> out;
-  auto best_at = [&](const ir::SparseBelief& b) {
+  // The best vectors of a node's successors are searched in parallel (K^2 x observations x
+  // support multiply-adds in all: pentagon's 2,660 vectors, 3.9 s on one core), each worker
+  // with its own sums; the nodes are then numbered in order, so the graph never depends on it.
+  std::unique_ptr<core::WorkerPool> pool;
+  if (threads > 1 && static_cast<int64_t>(K) * Z >= 4096) pool = std::make_unique<core::WorkerPool>(threads);
+  std::vector<std::vector<double>> sums(pool ? static_cast<size_t>(pool->size()) : 1);
+  auto best_at = [&](const ir::SparseBelief& b, int worker) {
     if (rows.empty()) return vf.BestAt(b);
+    std::vector<double>& out = sums[static_cast<size_t>(worker)];
     out.assign(static_cast<size_t>(K), 0.0);
     for (size_t k = 0; k < b.idx.size(); ++k) {
       const double w = b.val[k];
@@ -153,15 +165,39 @@ PolicyGraph ByBeliefs(const ir::Model& m, const core::ValueFunction& vf, int sta
       }
     return best;
   };
+  std::vector<int> best;
+  const auto began = core::StopControl::Clock::now();
+  int done = 0;
   while (!queue.empty()) {
+    // Also given up early when, at the pace so far, the nodes found and about as many more as
+    // are queued would not be done in the time left.
+    if (stop && stop->HasDeadline() && done >= 16) {
+      const double per_node = std::chrono::duration<double>(core::StopControl::Clock::now() - began).count() / done;
+      const double expected = std::min<double>(K, g.num_nodes() + static_cast<double>(queue.size())) - done;
+      if (per_node * expected > stop->Remaining()) {
+        *cut = true;
+        break;
+      }
+    }
+    if (stop && stop->ShouldStop()) {
+      *cut = true;
+      break;
+    }
+    ++done;
     auto [node, b] = std::move(queue.front());
     queue.pop_front();
     const int a = g.action[node];
     updater.Successors(b, a, &succ);
-    for (auto& s : succ) {
-      const int j = best_at(s.b);
-      if (node_of[j] < 0) add(j, std::move(s.b));
-      g.next[static_cast<size_t>(node) * Z + s.z] = node_of[j];
+    best.assign(succ.size(), -1);
+    if (pool && succ.size() > 1) {
+      pool->Run(static_cast<int>(succ.size()), [&](int k, int w) { best[k] = best_at(succ[k].b, w); });
+    } else {
+      for (size_t k = 0; k < succ.size(); ++k) best[k] = best_at(succ[k].b, 0);
+    }
+    for (size_t k = 0; k < succ.size(); ++k) {
+      const int j = best[k];
+      if (node_of[j] < 0) add(j, std::move(succ[k].b));
+      g.next[static_cast<size_t>(node) * Z + succ[k].z] = node_of[j];
     }
   }
   return RemoveUnreachable(g);
@@ -334,8 +370,25 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   }
   // The vectors best at the beliefs the graph reaches: often worth more than the vectors say
   // (each node looks one step ahead at the final set), but not always.
-  PolicyGraph g = ByBeliefs(m, vf, start_vec);
-  Finish(m, g, Visits{}, 0, eval, rep);
+  // Under a time limit, with the plans to fall back on, it gets the time left less the plans'
+  // share (twice their estimate, and 15% of the time left for the stages after extraction): its
+  // search and its iterative evaluation can take longer than the limit leaves (pentagon after a
+  // 40-s solve: 2,660 vectors, 3.9 s to build, more to evaluate), and cut it is not certified,
+  // where the plans' graph (exact vectors: their evaluation converges at once) is worth the
+  // lower bound.
+  std::optional<core::StopControl> soft;
+  if (use_successors && eval.stop && eval.stop->HasDeadline())
+    soft = core::StopControl::DeadlineOnly(core::StopControl::Clock::now(),
+                                           std::max(0.0, 0.85 * eval.stop->Remaining() - 2 * PlansSeconds(m, K)));
+  EvaluateOptions belief_eval = eval;
+  if (soft) belief_eval.stop = &*soft;
+  bool cut = false;
+  PolicyGraph g = ByBeliefs(m, vf, start_vec, belief_eval.stop, eval.threads, &cut);
+  Finish(m, g, Visits{}, 0, belief_eval, rep);
+  if (cut && rep.evaluated) {  // not the belief method's graph: the start node closes it
+    rep.message += std::string(rep.message.empty() ? "" : "; ") +
+                   "the belief method's graph was cut by the time limit (its open nodes return to the start)";
+  }
   const bool stopped = eval.stop ? eval.stop->ShouldStop() : core::StopControl::Interrupted();
   if (!use_successors || (rep.evaluated && !rep.lost_value) || stopped) return g;
   auto not_tried = [&] {

@@ -69,6 +69,37 @@ TEST(Extract, BeliefMethodFromUnclosedVectors) {
   EXPECT_NEAR(g->values[0][0], -20.0, 1e-9);  // exact values replace the vectors
 }
 
+// The belief method searches the best vectors of a node's successors in parallel (here 200
+// vectors x 21 observations, enough for the worker pool): the graph must not depend on it.
+TEST(Extract, BeliefMethodGraphIsTheSameForOneAndTwoThreads) {
+  const ir::Model m = support::LoadModel("hallway.POMDP");
+  ASSERT_EQ(m.num_states(), 60);
+  core::ValueFunction vf;
+  uint64_t x = 12345;
+  auto next = [&x] {  // a fixed LCG: the same vectors on every machine
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(x >> 11) / 9007199254740992.0;
+  };
+  for (int k = 0; k < 200; ++k) {
+    core::AlphaVector v;
+    v.values = Eigen::VectorXd(m.num_states());
+    for (int s = 0; s < m.num_states(); ++s) v.values[s] = next();
+    v.action = static_cast<int>(next() * m.num_actions());
+    vf.vectors.push_back(std::move(v));
+  }
+  core::EvaluateOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  auto g1 = Extract(m, vf, nullptr, one);
+  auto g2 = Extract(m, vf, nullptr, two);
+  ASSERT_TRUE(g1.ok() && g2.ok());
+  EXPECT_GT(g1->num_nodes(), 10);  // a graph with some branching, not a single node
+  EXPECT_EQ(g1->num_nodes(), g2->num_nodes());
+  EXPECT_EQ(g1->start, g2->start);
+  EXPECT_EQ(g1->action, g2->action);
+  EXPECT_EQ(g1->next, g2->next);
+}
+
 // A lying value function: claims 100 everywhere for always-listen. The graph is worth -20.
 TEST(Extract, ReportsValueLoss) {
   auto m = support::Tiger95();

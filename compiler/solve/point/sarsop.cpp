@@ -29,7 +29,11 @@ class SarsopSearch {
     std::vector<char> seen(st_.num_nodes(), 0);
     std::vector<int> stack{st_.root()};
     seen[st_.root()] = 1;
+    int64_t visited = 0;
     while (!stack.empty()) {
+      // A pass over a large tree can take seconds (pentagon: 240,000 beliefs x 1,356 vectors,
+      // 5 s); cut by the clock it keeps every vector, which is always sound.
+      if (++visited % 64 == 0 && st_.OutOfTime()) return visited;
       int n = stack.back();
       stack.pop_back();
       st_.Lower(n);
@@ -48,8 +52,6 @@ class SarsopSearch {
       }
     }
     lower.Retain(keep);
-    int64_t visited = 0;
-    for (char c : seen) visited += c;
     return visited;
   }
 
