@@ -45,13 +45,17 @@ ir::ValidateOptions Validation(const LoadOptions& opts) {
 }
 
 // The human's POMDP of a planner that sees part of the state (sema/planner.hpp). First the exact
-// incremental pruning, for kExactSeconds: a run that converges there is the optimum, the same on
-// every machine. Otherwise SARSOP to a gap of kPlannerGap of the value range max|R| /
-// (1 - discount), within kPlannerSeconds: the gap, not the clock, ends that run too. The lower
+// incremental pruning while its sets hold at most kExactMaxVectors vectors: a run that converges
+// so is the optimum, the same on every machine (a count, not the clock, decides: with a 1-s
+// limit instead, a loaded machine took the other branch and changed the model's hash).
+// Otherwise SARSOP to a gap of kPlannerGap of the value range max|R| / (1 - discount), within
+// kPlannerSeconds: the gap, not the clock, ends that run too. (The limits in seconds are safety
+// nets for models far larger than a human's, not the rule.) The lower
 // bound's vectors, which the controller reads, settle long before the upper bound closes (on
 // models/victim_search_planners.ipomdp's novice, where incprune holds 2,526 vectors at horizon 10:
 // 14.567 at this gap, reached in 0.1 s, and 14.574 after 10 s aimed at a gap of 1e-4).
-constexpr double kExactSeconds = 1;
+constexpr int64_t kExactMaxVectors = 256;
+constexpr double kExactSeconds = 30;
 constexpr double kPlannerGap = 5e-3;
 constexpr double kPlannerSeconds = 20;
 
@@ -69,6 +73,7 @@ diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std
   solve::SolverOptions exact;
   exact.solver = "incprune";
   exact.time_limit = kExactSeconds;
+  exact.exact.max_vectors = kExactMaxVectors;
   exact.threads = 1;
   auto optimum = RunSolver(exact, h);
   if (optimum && optimum->stats.converged && !optimum->stats.timed_out && !optimum->stats.interrupted) {
@@ -91,7 +96,7 @@ diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std
   out.upper = result->stats.upper.value_or(out.lower);
   char gap[32];
   std::snprintf(gap, sizeof gap, "%.3g", o.point.precision);
-  out.solver = "incprune did not converge in " + ir::FormatDouble(kExactSeconds) + " s; sarsop to a gap of " + gap +
+  out.solver = "incprune did not converge within " + std::to_string(kExactMaxVectors) + " vectors; sarsop to a gap of " + gap +
                (result->stats.timed_out ? " (cut at " + ir::FormatDouble(kPlannerSeconds) + " s)" : std::string()) +
                ", " + std::to_string(out.vectors.size()) + " vectors";
   return out;

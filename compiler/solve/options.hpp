@@ -21,6 +21,9 @@ struct ExactOptions {
   double epsilon = 1e-9;
   std::string lp = "auto";        ///< pruning LP back end: "auto", "clp", "dense" or "exact" (CGAL)
   double prune_tolerance = 1e-9;  ///< LP margin and pointwise dominance when pruning
+  /// Stop (not converged) after an epoch whose set holds more vectors than this (0: no limit):
+  /// a bound on the work by a count, the same on every machine, where a time limit is not.
+  int64_t max_vectors = 0;
 };
 
 /// Point-based solvers: pbvi, perseus, hsvi2, sarsop (docs/point-solvers.md).

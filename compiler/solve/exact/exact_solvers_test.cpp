@@ -177,6 +177,27 @@ TEST(ExactSolvers, TimeLimitReturnsTheLastCompleteEpoch) {
   ASSERT_EQ(r.value_function.vectors.size(), 1u);  // V_0 = {0}
 }
 
+// max_vectors bounds the work by a count: the run ends after the first epoch whose set is
+// larger, not converged and not timed out, whatever the machine's speed.
+TEST(ExactSolvers, MaxVectorsStopsAfterTheFirstLargerEpoch) {
+  const SolveResult& full = ConvergedTiger("incprune");
+  ASSERT_TRUE(full.stats.converged);
+  ASSERT_GT(full.value_function.vectors.size(), 3u);
+  SolverOptions o;
+  o.exact.lp = "dense";
+  o.exact.max_vectors = 3;
+  SolveResult r = Solve(support::Tiger95(), "incprune", o);
+  EXPECT_FALSE(r.stats.converged);
+  EXPECT_FALSE(r.stats.timed_out);
+  EXPECT_GT(r.value_function.vectors.size(), 3u);
+  EXPECT_LT(r.stats.iterations, full.stats.iterations);
+  // A limit the converged set stays within changes nothing.
+  o.exact.max_vectors = static_cast<int64_t>(full.stats.peak_vectors);
+  SolveResult same = Solve(support::Tiger95(), "incprune", o);
+  EXPECT_TRUE(same.stats.converged);
+  EXPECT_EQ(same.stats.iterations, full.stats.iterations);
+}
+
 TEST(ExactSolvers, UndiscountedWithoutHorizonIsAnError) {
   ir::Model m = support::Tiger95();
   m.discount = 1.0;

@@ -160,6 +160,10 @@ diag::Expected<SolveResult> RunValueIteration(const ir::Model& m, const SolverOp
     }
     st.converged = weak <= threshold;
     if (!horizon && st.converged) break;
+    if (opts.exact.max_vectors > 0 && static_cast<int64_t>(cur.size()) > opts.exact.max_vectors) {
+      st.converged = false;
+      break;
+    }
   }
   st.interrupted = StopControl::Interrupted();
   st.timed_out = !st.converged && !st.interrupted && stop.TimedOut();
