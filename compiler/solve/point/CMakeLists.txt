@@ -19,6 +19,7 @@ if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_point_test SOURCES point_solvers_test.cpp LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_test_support)
   ipomdpc_add_test(solve_point_sparse_kernels_test SOURCES sparse_kernels_test.cpp
     LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_test_support)
+  ipomdpc_add_test(solve_point_alpha_set_test SOURCES alpha_set_test.cpp LIBS ipomdpc_solve_point)
 endif()
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_point_benchmarks_test SOURCES point_benchmarks_test.cpp improve_test.cpp

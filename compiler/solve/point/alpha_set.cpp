@@ -6,13 +6,25 @@
 namespace ipomdpc::solve::point {
 
 namespace {
-// True when a >= b pointwise.
-bool Dominates(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+// True when a >= b pointwise. The entries at `first` (the support of a witness, where the two
+// usually differ) are compared before the rest: the same answer, usually after a few entries
+// (vectors agree on long runs of states, e.g. RockSample's, and a plain scan read them all).
+bool Dominates(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const std::vector<int32_t>& first) {
   const double* pa = a.data();
   const double* pb = b.data();
+  for (int32_t i : first)
+    if (pa[i] < pb[i]) return false;
   for (Eigen::Index i = 0, n = a.size(); i < n; ++i)
     if (pa[i] < pb[i]) return false;
   return true;
+}
+
+// The entries summed in index order: a >= b pointwise implies Sum(a) >= Sum(b) (rounding is
+// monotone), so a smaller sum rules dominance out without a scan.
+double Sum(const Eigen::VectorXd& v) {
+  double t = 0;
+  for (Eigen::Index i = 0, n = v.size(); i < n; ++i) t += v[i];
+  return t;
 }
 }  // namespace
 
@@ -24,39 +36,18 @@ std::vector<std::vector<SuccessorRef>> MakeRefs(const std::vector<std::vector<Su
 }
 
 bool AlphaSet::Add(Alpha a) {
+  a.sum = Sum(a.v);
   for (const auto& old : alphas_)
-    if (Dominates(old.v, a.v)) return false;
-  const size_t before = alphas_.size();
-  // The vectors a dominates go to the archive; the others keep their order, and their columns
-  // of the transposed copy move left with them, row by row (a rebuild writes every column with
-  // a stride of `capacity_` doubles: on search_and_safety at 10,240 states it was half the
-  // solver's time).
-  keep_.assign(before, 1);
+    if (old.sum >= a.sum && Dominates(old.v, a.v, a.witness.idx)) return false;
+  // The vectors a dominates go to the archive (RemoveUnkept).
+  keep_.assign(alphas_.size(), 1);
   bool removed = false;
-  for (size_t i = 0; i < before; ++i)
-    if (Dominates(a.v, alphas_[i].v)) {
+  for (size_t i = 0; i < alphas_.size(); ++i)
+    if (a.sum >= alphas_[i].sum && Dominates(a.v, alphas_[i].v, alphas_[i].witness.idx)) {
       keep_[i] = 0;
       removed = true;
     }
-  if (removed) {
-    size_t w = 0;
-    for (size_t i = 0; i < before; ++i) {
-      if (!keep_[i]) {
-        Archive(std::move(alphas_[i]));
-        continue;
-      }
-      if (w != i) alphas_[w] = std::move(alphas_[i]);
-      ++w;
-    }
-    alphas_.resize(w);
-    if (!rows_.empty())
-      for (int s = 0; s < num_states_; ++s) {
-        double* row = rows_.data() + static_cast<size_t>(s) * capacity_;
-        size_t k = 0;
-        for (size_t i = 0; i < before; ++i)
-          if (keep_[i]) row[k++] = row[i];
-      }
-  }
+  if (removed) RemoveUnkept(keep_);
   a.id = next_id_++;
   if (num_states_ == 0) num_states_ = static_cast<int>(a.v.size());
   alphas_.push_back(std::move(a));
@@ -96,14 +87,51 @@ void AlphaSet::RebuildRows() {
   // states, doubling made the vectors cost three times their size); shrunk after a large prune.
   const size_t k = alphas_.size();
   if (k > capacity_ || 2 * k + 32 < capacity_) capacity_ = k + k / 4 + 16;
-  // Freed first: the copy is rebuilt from the vectors, and assign would hold the old and the
-  // new copy at once (10^5 states, 1,500 vectors: 1.5 GB more at the peak).
-  rows_.clear();
-  rows_.shrink_to_fit();
-  rows_.assign(static_cast<size_t>(num_states_) * capacity_, 0.0);
-  for (size_t j = 0; j < alphas_.size(); ++j) {
-    const double* v = alphas_[j].v.data();
-    for (int s = 0; s < num_states_; ++s) rows_[static_cast<size_t>(s) * capacity_ + j] = v[s];
+  // Freed first: the copy is rebuilt from the vectors, and holding the old and the new copy at
+  // once costs their sum (10^5 states, 1,500 vectors: 1.5 GB more at the peak). Not zeroed: only
+  // the first size() entries of a row are ever read, and each is written below.
+  rows_.reset();
+  rows_.reset(new double[static_cast<size_t>(num_states_) * capacity_]);
+  // In tiles of 64 vectors x 64 states, so that both the reads and the writes stay in cache
+  // (column by column, every write was a stride of capacity doubles: RockSample[7,8] spent a
+  // fifth of its time here and in the zeroing).
+  constexpr size_t kTile = 64;
+  const size_t S = static_cast<size_t>(num_states_);
+  for (size_t j0 = 0; j0 < k; j0 += kTile)
+    for (size_t s0 = 0; s0 < S; s0 += kTile) {
+      const size_t j1 = std::min(k, j0 + kTile), s1 = std::min(S, s0 + kTile);
+      for (size_t s = s0; s < s1; ++s) {
+        double* row = rows_.get() + s * capacity_;
+        for (size_t j = j0; j < j1; ++j) row[j] = alphas_[j].v[static_cast<Eigen::Index>(s)];
+      }
+    }
+}
+
+void AlphaSet::RemoveUnkept(const std::vector<char>& keep) {
+  const size_t before = alphas_.size();
+  size_t w = 0;
+  for (size_t i = 0; i < before; ++i)
+    if (keep[i]) {
+      if (w != i) alphas_[w] = std::move(alphas_[i]);
+      ++w;
+    } else {
+      Archive(std::move(alphas_[i]));
+    }
+  alphas_.resize(w);
+  if (!rows_) return;
+  // A copy now over twice too large is rebuilt smaller. Otherwise the kept columns move left,
+  // row by row: the same values in the same places, without reallocating and writing every
+  // column with a stride (a rebuild per removal was half the solver's time on search_and_safety
+  // at 10,240 states; SARSOP's pruning, each time the set grew by a tenth, did the same).
+  if (2 * w + 32 < capacity_) {
+    RebuildRows();
+    return;
+  }
+  for (int s = 0; s < num_states_; ++s) {
+    double* row = rows_.get() + static_cast<size_t>(s) * capacity_;
+    size_t k = 0;
+    for (size_t i = 0; i < before; ++i)
+      if (keep[i]) row[k++] = row[i];
   }
 }
 
@@ -114,7 +142,7 @@ void AlphaSet::TailValues(const SparseBelief& b, size_t from, int worker) const 
   double* out = buf.data();
   for (size_t k = 0; k < b.idx.size(); ++k) {
     const double w = b.val[k];
-    const double* row = rows_.data() + static_cast<size_t>(b.idx[k]) * capacity_ + from;
+    const double* row = rows_.get() + static_cast<size_t>(b.idx[k]) * capacity_ + from;
     for (size_t j = 0; j < n; ++j) out[j] += w * row[j];
   }
 }
@@ -228,16 +256,7 @@ BackupResult AlphaSet::Backup(const PointModel& pm, const SparseBelief& b,
 }
 
 void AlphaSet::Retain(const std::vector<char>& keep) {
-  size_t w = 0;
-  for (size_t i = 0; i < alphas_.size(); ++i)
-    if (keep[i]) {
-      if (w != i) alphas_[w] = std::move(alphas_[i]);
-      ++w;
-    } else {
-      Archive(std::move(alphas_[i]));
-    }
-  alphas_.resize(w);
-  RebuildRows();
+  RemoveUnkept(keep);
   CollectArchive();
 }
 

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct Alpha {
   /// the vector its backup took (ids), `fallback` for every observation not listed.
   std::vector<std::pair<int32_t, int64_t>> next;
   int64_t fallback = kSelf;
+  double sum = 0;  ///< sum of v (set by AlphaSet::Add: a cheap test that rules dominance out)
 };
 
 /// What a caller remembers about the best vector at one belief (for incremental search).
@@ -107,6 +109,9 @@ class AlphaSet {
   /// Values of vectors [from, size()) at b, into out_[worker] (transposed kernel).
   void TailValues(const SparseBelief& b, size_t from, int worker = 0) const;
   void RebuildRows();
+  /// Keeps the vectors with keep[i] set, in order, with their columns of the copy; the others
+  /// go to the archive.
+  void RemoveUnkept(const std::vector<char>& keep);
 
   /// Moves a removed vector to the archive (plans may still name it).
   void Archive(Alpha a);
@@ -120,7 +125,7 @@ class AlphaSet {
   /// The vectors again, transposed: row s holds alpha_j(s) for j = 0..size()-1 contiguously, so
   /// evaluating many vectors at a sparse belief is a few contiguous SIMD axpys instead of one
   /// gather per vector.
-  std::vector<double> rows_;
+  std::unique_ptr<double[]> rows_;
   size_t capacity_ = 0;
   std::vector<char> keep_;  ///< Add's scratch: which vectors stay
   int num_states_ = 0;
