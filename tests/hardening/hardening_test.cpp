@@ -247,6 +247,34 @@ TEST(ResourceLimits, TimeLimitStopsPointAndControllerSolversOnAHugeModel) {
   }
 }
 
+// `bounds --time-limit` stops the sweeps with bounds that are valid, not converged, and says so
+// (exit 3, "timed_out"): the 10,240-state member of search_and_safety's family with the flat
+// kernels takes about 4 s for its bounds, with the factored ones well under one; the cut bounds
+// must contain the converged ones.
+TEST(ResourceLimits, TimeLimitStopsTheBoundsWithValidBounds) {
+  const fs::path dir = TempDir("timelimit_bounds");
+  const std::vector<std::string> member = {"bounds", kSource + "/models/search_and_safety.ipomdp", "-D", "levels=20",
+                                           "-D",     "distances=4", "-D", "types=2", "--json"};
+  auto number = [](const std::string& json, const std::string& key) {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(json, m, std::regex("\"" + key + "\": ([-0-9.e+]+)"))) << key << " in " << json;
+    return m.empty() ? std::nan("") : std::strtod(m.str(1).c_str(), nullptr);
+  };
+  RunResult full = RunIpomdpc(member, dir);
+  ASSERT_EQ(full.code, 0) << full.err;
+  std::vector<std::string> cut_args = member;
+  for (const char* a : {"--kernels", "flat", "--time-limit", "1"}) cut_args.push_back(a);
+  RunResult cut = RunIpomdpc(cut_args, dir, -1, 120, /*deadline=*/1.0);
+  ExpectStopsWithin(cut, "bounds --kernels flat --time-limit 1");
+  EXPECT_EQ(cut.code, 3) << cut.err;
+  EXPECT_NE(cut.out.find("\"timed_out\": true"), std::string::npos) << cut.out;
+  EXPECT_NE(cut.err.find("bounds cut by --time-limit 1"), std::string::npos) << cut.err;
+  EXPECT_NE(full.out.find("\"timed_out\": false"), std::string::npos) << full.out;
+  EXPECT_GE(number(cut.out, "fib"), number(full.out, "fib") - 1e-9);
+  EXPECT_LE(number(cut.out, "blind"), number(full.out, "blind") + 1e-9);
+  EXPECT_GT(number(cut.out, "fib"), number(full.out, "fib") + 1e-6);  // the cut came before the FIB converged
+}
+
 // The same limit bounds the whole `compile`: the solver stops early enough for extraction,
 // minimization, exact evaluation and emission, which themselves stop at the limit (a large graph
 // is then emitted without a certified value, with a warning). Every solver, hallway's
