@@ -13,6 +13,7 @@
 // once the gap is at most R |upper| (e.g. 0.01: the run ends at the 1% mark).
 // POINT_BENCH_MAX_RSS_MIB=M stops the solver (as Ctrl-C would) after the first trial that leaves
 // the process above M MiB resident ("stopped_by": "memory"; the JSON says when).
+// POINT_BENCH_TRIAL_RATIOS=R1,R2,... replaces the trials' schedule (PointOptions::trial_ratios).
 
 #include <time.h>
 #include <unistd.h>
@@ -96,6 +97,14 @@ int main(int argc, char** argv) {
   }
   opts.progress = std::getenv("POINT_BENCH_PROGRESS") != nullptr;
   if (const char* t = std::getenv("POINT_BENCH_THREADS")) opts.threads = std::atoi(t);  // default: every core
+  if (const char* t = std::getenv("POINT_BENCH_TRIAL_RATIOS")) {
+    opts.point.trial_ratios.clear();
+    for (std::string r = t; !r.empty();) {
+      const size_t c = r.find(',');
+      opts.point.trial_ratios.push_back(std::stod(r.substr(0, c)));
+      r = c == std::string::npos ? "" : r.substr(c + 1);
+    }
+  }
   const double load_cpu0 = CpuSeconds();
   core::StopControl load_clock;
   diag::Sink sink;

@@ -26,6 +26,9 @@ double Sum(const Eigen::VectorXd& v) {
   for (Eigen::Index i = 0, n = v.size(); i < n; ++i) t += v[i];
   return t;
 }
+
+// Floats hold values up to about 3.4e38; a set with entries near that keeps exact scans only.
+constexpr double kMaxScreened = 1e36;
 }  // namespace
 
 std::vector<std::vector<SuccessorRef>> MakeRefs(const std::vector<std::vector<Successor>>& succ) {
@@ -37,6 +40,7 @@ std::vector<std::vector<SuccessorRef>> MakeRefs(const std::vector<std::vector<Su
 
 bool AlphaSet::Add(Alpha a) {
   a.sum = Sum(a.v);
+  max_abs_ = std::max(max_abs_, a.v.size() ? a.v.cwiseAbs().maxCoeff() : 0.0);
   for (const auto& old : alphas_)
     if (old.sum >= a.sum && Dominates(old.v, a.v, a.witness.idx)) return false;
   // The vectors a dominates go to the archive (RemoveUnkept).
@@ -58,13 +62,13 @@ bool AlphaSet::Add(Alpha a) {
   } else {
     const size_t j = alphas_.size() - 1;
     const double* v = alphas_.back().v.data();
-    for (int s = 0; s < num_states_; ++s) rows_[static_cast<size_t>(s) * capacity_ + j] = v[s];
+    for (int s = 0; s < num_states_; ++s) rows_[static_cast<size_t>(s) * capacity_ + j] = static_cast<float>(v[s]);
   }
   return true;
 }
 
 double AlphaSet::Bytes() const {
-  double b = static_cast<double>(capacity_) * num_states_ * sizeof(double);
+  double b = static_cast<double>(capacity_) * num_states_ * sizeof(float);
   auto one = [](const Alpha& a) {
     return static_cast<double>(a.v.size()) * sizeof(double) + 12.0 * a.witness.idx.size() +
            16.0 * a.next.size() + sizeof(Alpha);
@@ -78,7 +82,7 @@ double AlphaSet::BytesOfAdd() const {
   const double vec = static_cast<double>(num_states_) * sizeof(double);
   double b = vec + sizeof(Alpha) + 1024;
   const size_t k = alphas_.size() + 1;
-  if (k > capacity_) b += static_cast<double>(k + k / 4 + 16 - capacity_) * vec;
+  if (k > capacity_) b += static_cast<double>(k + k / 4 + 16 - capacity_) * num_states_ * sizeof(float);
   return b;
 }
 
@@ -91,7 +95,7 @@ void AlphaSet::RebuildRows() {
   // once costs their sum (10^5 states, 1,500 vectors: 1.5 GB more at the peak). Not zeroed: only
   // the first size() entries of a row are ever read, and each is written below.
   rows_.reset();
-  rows_.reset(new double[static_cast<size_t>(num_states_) * capacity_]);
+  rows_.reset(new float[static_cast<size_t>(num_states_) * capacity_]);
   // In tiles of 64 vectors x 64 states, so that both the reads and the writes stay in cache
   // (column by column, every write was a stride of capacity doubles: RockSample[7,8] spent a
   // fifth of its time here and in the zeroing).
@@ -101,8 +105,8 @@ void AlphaSet::RebuildRows() {
     for (size_t s0 = 0; s0 < S; s0 += kTile) {
       const size_t j1 = std::min(k, j0 + kTile), s1 = std::min(S, s0 + kTile);
       for (size_t s = s0; s < s1; ++s) {
-        double* row = rows_.get() + s * capacity_;
-        for (size_t j = j0; j < j1; ++j) row[j] = alphas_[j].v[static_cast<Eigen::Index>(s)];
+        float* row = rows_.get() + s * capacity_;
+        for (size_t j = j0; j < j1; ++j) row[j] = static_cast<float>(alphas_[j].v[static_cast<Eigen::Index>(s)]);
       }
     }
 }
@@ -127,37 +131,85 @@ void AlphaSet::RemoveUnkept(const std::vector<char>& keep) {
     RebuildRows();
     return;
   }
+  // The columns before the first removed one stay; the rest are read from a list made once.
+  size_t first = 0;
+  while (first < before && keep[first]) ++first;
+  std::vector<uint32_t>& from = moves_;
+  from.clear();
+  for (size_t i = first; i < before; ++i)
+    if (keep[i]) from.push_back(static_cast<uint32_t>(i));
+  const size_t n = from.size();
   for (int s = 0; s < num_states_; ++s) {
-    double* row = rows_.get() + static_cast<size_t>(s) * capacity_;
-    size_t k = 0;
-    for (size_t i = 0; i < before; ++i)
-      if (keep[i]) row[k++] = row[i];
+    float* row = rows_.get() + static_cast<size_t>(s) * capacity_;
+    for (size_t t = 0; t < n; ++t) row[first + t] = row[from[t]];
   }
 }
 
-void AlphaSet::TailValues(const SparseBelief& b, size_t from, int worker) const {
-  const size_t n = alphas_.size() - from;
+int AlphaSet::TailBest(const SparseBelief& b, size_t from, double* best, int worker) const {
+  const size_t n = alphas_.size() - from, K = b.idx.size();
+  // The exact value of vector j at b: the products summed in the order of b's entries, the same
+  // bits every time.
+  auto exact = [&](size_t j) {
+    const double* v = alphas_[j].v.data();
+    double t = 0;
+    for (size_t k = 0; k < K; ++k) t += b.val[k] * v[b.idx[k]];
+    return t;
+  };
+  int pos = -1;
+  if (max_abs_ > kMaxScreened) {
+    for (size_t j = from; j < alphas_.size(); ++j)
+      if (const double v = exact(j); v > *best) {
+        *best = v;
+        pos = static_cast<int>(j);
+      }
+    return pos;
+  }
+  // Screened on the float copy (half the bytes of doubles: the scan is bound by memory), summed
+  // in doubles. Each approximate value is within e of the exact one: the floats' rounding, at
+  // most 2^-24 of each entry, and the two sums' rounding, at most n u of the weighted entries'
+  // magnitudes (u = 2^-53), with a margin; the weights sum to w. Only the vectors within 2e of
+  // the largest approximate value can be the best, and only those are summed exactly, in
+  // position order, so the answer is the full exact scan's to the last bit (ties: lowest
+  // position).
   std::vector<double>& buf = out_[worker];
   buf.assign(n, 0.0);
   double* out = buf.data();
-  for (size_t k = 0; k < b.idx.size(); ++k) {
-    const double w = b.val[k];
-    const double* row = rows_.get() + static_cast<size_t>(b.idx[k]) * capacity_ + from;
-    for (size_t j = 0; j < n; ++j) out[j] += w * row[j];
+  double w = 0;
+  auto row_of = [&](size_t k) { return rows_.get() + static_cast<size_t>(b.idx[k]) * capacity_ + from; };
+  size_t k = 0;
+  // Four rows at a time (their order does not matter here): a quarter of the passes over out,
+  // four streams from memory at once.
+  for (; k + 4 <= K; k += 4) {
+    const double w0 = b.val[k], w1 = b.val[k + 1], w2 = b.val[k + 2], w3 = b.val[k + 3];
+    w += w0 + w1 + w2 + w3;
+    const float *r0 = row_of(k), *r1 = row_of(k + 1), *r2 = row_of(k + 2), *r3 = row_of(k + 3);
+    for (size_t j = 0; j < n; ++j)
+      out[j] += (w0 * static_cast<double>(r0[j]) + w1 * static_cast<double>(r1[j])) +
+                (w2 * static_cast<double>(r2[j]) + w3 * static_cast<double>(r3[j]));
   }
+  for (; k < K; ++k) {
+    const double wk = b.val[k];
+    w += wk;
+    const float* row = row_of(k);
+    for (size_t j = 0; j < n; ++j) out[j] += wk * static_cast<double>(row[j]);
+  }
+  const double e = 1.01 * w * (max_abs_ * (6.0e-8 + 2.3e-16 * static_cast<double>(K)) + 1e-40);
+  double top = -std::numeric_limits<double>::infinity();
+  for (size_t j = 0; j < n; ++j) top = std::max(top, out[j]);
+  if (top + e <= *best) return -1;  // no vector of the tail beats *best
+  const double floor = top - 2 * e;
+  for (size_t j = 0; j < n; ++j)
+    if (out[j] >= floor && out[j] + e > *best)
+      if (const double v = exact(from + j); v > *best) {
+        *best = v;
+        pos = static_cast<int>(from + j);
+      }
+  return pos;
 }
 
 double AlphaSet::Value(const SparseBelief& b, int* pos) const {
   double best = -std::numeric_limits<double>::infinity();
-  int bp = -1;
-  TailValues(b, 0);
-  for (size_t i = 0; i < alphas_.size(); ++i) {
-    double v = out_[0][i];
-    if (v > best) {
-      best = v;
-      bp = static_cast<int>(i);
-    }
-  }
+  const int bp = alphas_.empty() ? -1 : TailBest(b, 0, &best, 0);
   if (pos) *pos = bp;
   return best;
 }
@@ -180,17 +232,8 @@ double AlphaSet::Value(const SparseBelief& b, BestCache* cache, int worker) cons
                                [](int64_t x, const Alpha& a) { return x < a.id; });
     start = static_cast<size_t>(it - alphas_.begin());
   }
-  if (start < alphas_.size()) {
-    TailValues(b, start, worker);
-    const std::vector<double>& buf = out_[worker];
-    for (size_t i = start; i < alphas_.size(); ++i) {
-      double v = buf[i - start];
-      if (v > best) {
-        best = v;
-        best_id = alphas_[i].id;
-      }
-    }
-  }
+  if (start < alphas_.size())
+    if (const int p = TailBest(b, start, &best, worker); p >= 0) best_id = alphas_[static_cast<size_t>(p)].id;
   cache->best_id = best_id;
   cache->best_value = best;
   cache->scanned_upto = alphas_.empty() ? -1 : alphas_.back().id;

@@ -106,8 +106,9 @@ class AlphaSet {
   int PositionOf(int64_t id) const;
 
  private:
-  /// Values of vectors [from, size()) at b, into out_[worker] (transposed kernel).
-  void TailValues(const SparseBelief& b, size_t from, int worker = 0) const;
+  /// The lowest position p >= from whose vector's value at b is the largest of [from, size()),
+  /// when that value is above *best (then *best becomes it); otherwise -1. Uses out_[worker].
+  int TailBest(const SparseBelief& b, size_t from, double* best, int worker) const;
   void RebuildRows();
   /// Keeps the vectors with keep[i] set, in order, with their columns of the copy; the others
   /// go to the archive.
@@ -122,13 +123,16 @@ class AlphaSet {
   std::vector<Alpha> archive_;  ///< removed vectors, sorted by id
   size_t archive_collected_ = 0;  ///< archive size after the last collection
   int64_t next_id_ = 0;
-  /// The vectors again, transposed: row s holds alpha_j(s) for j = 0..size()-1 contiguously, so
-  /// evaluating many vectors at a sparse belief is a few contiguous SIMD axpys instead of one
-  /// gather per vector.
-  std::unique_ptr<double[]> rows_;
+  /// The vectors again, transposed and rounded to float: row s holds alpha_j(s) for
+  /// j = 0..size()-1 contiguously, so that screening many vectors at a sparse belief is a few
+  /// contiguous SIMD axpys instead of one gather per vector (TailBest sums the few that can be
+  /// best exactly, from the vectors).
+  std::unique_ptr<float[]> rows_;
   size_t capacity_ = 0;
   std::vector<char> keep_;  ///< Add's scratch: which vectors stay
+  std::vector<uint32_t> moves_;  ///< RemoveUnkept's scratch: the kept columns that move
   int num_states_ = 0;
+  double max_abs_ = 0;  ///< the largest |entry| of any vector added (TailBest's error bound)
   mutable std::vector<std::vector<double>> out_ = std::vector<std::vector<double>>(1);  ///< per worker
 };
 

@@ -1,12 +1,14 @@
 // AlphaSet's bookkeeping against a plain list: pointwise-dominance pruning on insertion (with
 // its shortcuts: the sums and the witness entries compared first), Retain (compacted in place,
-// or rebuilt when the set shrank past half its copy), and the transposed copy read by Value.
+// or rebuilt when the set shrank past half its copy), and the transposed copy read by Value
+// (rounded to float for screening: the answer must still be the exact scan's, to the bit).
 #include "solve/point/alpha_set.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace ipomdpc::solve::point {
@@ -97,6 +99,80 @@ TEST(AlphaSet, AddRetainAndValueAgreeWithAPlainList) {
   EXPECT_GT(dominated, 100);
   EXPECT_GT(removals, 100);
   EXPECT_GT(retains, 20);
+}
+
+// The exact scan Value must reproduce: each vector's products summed in the order of b's
+// entries, the largest sum, the lowest position on ties.
+std::pair<double, int> ExactBest(const AlphaSet& set, const SparseBelief& b) {
+  double best = -std::numeric_limits<double>::infinity();
+  int pos = -1;
+  for (size_t j = 0; j < set.size(); ++j) {
+    double t = 0;
+    for (size_t k = 0; k < b.idx.size(); ++k) t += b.val[k] * set.alphas()[j].v[b.idx[k]];
+    if (t > best) {
+      best = t;
+      pos = static_cast<int>(j);
+    }
+  }
+  return {best, pos};
+}
+
+// Vectors whose values differ far below float's resolution (1e-11 of values near `scale`, where
+// a float keeps 6e-8), some exactly equal on the belief's support, others ahead by more: the
+// float screening cannot tell most of them apart, and the exact sums must decide, bit for bit,
+// through the cache too. At 1e37 the floats would overflow: exact scans only.
+TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
+  for (const double scale : {10.0, -3e5, 1e37}) {
+    const int S = 300;
+    Lcg rng;
+    AlphaSet set;
+    std::vector<BestCache> caches(20);
+    std::vector<SparseBelief> beliefs(20);
+    for (size_t i = 0; i < beliefs.size(); ++i) {  // half of them on the first 150 states only
+      SparseBelief& b = beliefs[i];
+      for (int s = rng.Below(4); s < (i % 2 ? 150 : S); s += 1 + rng.Below(9)) {
+        b.idx.push_back(s);
+        b.val.push_back(rng.Uniform());
+      }
+    }
+    int ties = 0;
+    for (int step = 0; step < 400; ++step) {
+      Alpha a;
+      a.v.resize(S);
+      // 0: near ties; 1: ahead by more; 2: the best vector at beliefs[1] on the first 150 states
+      // (where beliefs[1] lives: a tie), ahead on the others (not dominated).
+      const int kind = rng.Below(3);
+      for (int s = 0; s < S; ++s)
+        a.v[s] = scale * (1 + 1e-11 * (rng.Uniform() - 0.5) + (kind ? 1e-6 * rng.Uniform() : 0.0));
+      if (kind == 2 && set.size() > 0) {
+        const int best = ExactBest(set, beliefs[1]).second;
+        for (int s = 0; s < 150; ++s) a.v[s] = set.alphas()[static_cast<size_t>(best)].v[s];
+      }
+      a.witness.idx = {static_cast<int32_t>(rng.Below(S))};
+      a.witness.val = {1.0};
+      set.Add(std::move(a));
+      if (step % 7 == 3) {
+        std::vector<char> keep(set.size());
+        for (auto& k : keep) k = rng.Uniform() < 0.8;
+        set.Retain(keep);
+        if (set.size() == 0) continue;
+      }
+      for (size_t i = 0; i < beliefs.size(); ++i) {
+        const auto [value, pos] = ExactBest(set, beliefs[i]);
+        int got_pos = -2;
+        ASSERT_EQ(set.Value(beliefs[i], &got_pos), value) << "scale " << scale << " step " << step;
+        ASSERT_EQ(got_pos, pos) << "scale " << scale << " step " << step;
+        ASSERT_EQ(set.Value(beliefs[i], &caches[i]), value) << "scale " << scale << " step " << step;
+        for (size_t j = 0; j < set.size(); ++j) {
+          double t = 0;
+          for (size_t k = 0; k < beliefs[i].idx.size(); ++k)
+            t += beliefs[i].val[k] * set.alphas()[j].v[beliefs[i].idx[k]];
+          ties += static_cast<int>(j) != pos && t == value;
+        }
+      }
+    }
+    if (scale == 10.0) EXPECT_GT(ties, 0);  // exact ties occurred (the lowest position won them)
+  }
 }
 
 }  // namespace
