@@ -29,6 +29,9 @@ double Sum(const Eigen::VectorXd& v) {
 
 // Floats hold values up to about 3.4e38; a set with entries near that keeps exact scans only.
 constexpr double kMaxScreened = 1e36;
+// The copy's entry: clamped first, since a double beyond float's range does not convert (its
+// value is never read then: the set scans exactly).
+float ToFloat(double x) { return static_cast<float>(std::max(-3e38, std::min(3e38, x))); }
 }  // namespace
 
 std::vector<std::vector<SuccessorRef>> MakeRefs(const std::vector<std::vector<Successor>>& succ) {
@@ -62,7 +65,7 @@ bool AlphaSet::Add(Alpha a) {
   } else {
     const size_t j = alphas_.size() - 1;
     const double* v = alphas_.back().v.data();
-    for (int s = 0; s < num_states_; ++s) rows_[static_cast<size_t>(s) * capacity_ + j] = static_cast<float>(v[s]);
+    for (int s = 0; s < num_states_; ++s) rows_[static_cast<size_t>(s) * capacity_ + j] = ToFloat(v[s]);
   }
   return true;
 }
@@ -106,7 +109,7 @@ void AlphaSet::RebuildRows() {
       const size_t j1 = std::min(k, j0 + kTile), s1 = std::min(S, s0 + kTile);
       for (size_t s = s0; s < s1; ++s) {
         float* row = rows_.get() + s * capacity_;
-        for (size_t j = j0; j < j1; ++j) row[j] = static_cast<float>(alphas_[j].v[static_cast<Eigen::Index>(s)]);
+        for (size_t j = j0; j < j1; ++j) row[j] = ToFloat(alphas_[j].v[static_cast<Eigen::Index>(s)]);
       }
     }
 }

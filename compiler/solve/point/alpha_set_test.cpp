@@ -120,9 +120,9 @@ std::pair<double, int> ExactBest(const AlphaSet& set, const SparseBelief& b) {
 // Vectors whose values differ far below float's resolution (1e-11 of values near `scale`, where
 // a float keeps 6e-8), some exactly equal on the belief's support, others ahead by more: the
 // float screening cannot tell most of them apart, and the exact sums must decide, bit for bit,
-// through the cache too. At 1e37 the floats would overflow: exact scans only.
+// through the cache too. From 1e36 on the floats could overflow: exact scans only.
 TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
-  for (const double scale : {10.0, -3e5, 1e37}) {
+  for (const double scale : {10.0, -3e5, 1e37, 1e300}) {
     const int S = 300;
     Lcg rng;
     AlphaSet set;
@@ -171,7 +171,9 @@ TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
         }
       }
     }
-    if (scale == 10.0) EXPECT_GT(ties, 0);  // exact ties occurred (the lowest position won them)
+    if (scale == 10.0) {
+      EXPECT_GT(ties, 0);  // exact ties occurred (the lowest position won them)
+    }
   }
 }
 
