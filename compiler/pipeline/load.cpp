@@ -89,6 +89,9 @@ diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std
   o.time_limit = kPlannerSeconds;
   o.threads = 1;
   o.point.precision = std::max(1e-12, kPlannerGap * r_max / (1.0 - h.discount));
+  // The trials' schedule is part of what the model means (its controller, hence its hash), so
+  // it is fixed here rather than following the solvers' default.
+  o.point.trial_ratios = {0.7, 0.35};
   auto result = RunSolver(o, h);
   if (!result) return diag::Error(what + ": its POMDP: " + result.error().message);
   take(*result);

@@ -32,7 +32,7 @@ struct PointOptions {
   /// HSVI2 and SARSOP: trial k aims at trial_ratios[k mod size] times the current gap at b0,
   /// never below `precision` (docs/point-solvers.md, "Trial precision"); empty: every trial
   /// aims at `precision`.
-  std::vector<double> trial_ratios = {0.7, 0.35};
+  std::vector<double> trial_ratios = {0.9, 0.6, 0.9, 0.35};
   /// Called after every trial / sweep with (seconds, lower, upper) at the start belief (for
   /// benchmarks: time to a gap, bounds over time). Optional; never changes results.
   std::function<void(double, double, double)> observer;

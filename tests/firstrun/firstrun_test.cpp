@@ -137,9 +137,10 @@ TEST(DefaultRun, PointBasedGraphsAreMergedWithinTheGap) {
   const double merged_nodes = NumberAfter(merged.out, "policy graph:    ");
   const double whole_nodes = NumberAfter(whole.out, "policy graph:    ");
   EXPECT_LT(merged_nodes, whole_nodes) << merged.out << whole.out;
-  // The value lost is exact and within the gap (at most the precision, 1e-3).
+  // The value lost is exact and within the gap (at most the precision, 1e-3). Merging can also
+  // gain (the merged graph is another policy), but never past the upper bound: lost >= -gap.
   const double lost = NumberAfter(merged.out.substr(merged.out.find("value lost")), "value lost ");
-  EXPECT_GE(lost, 0);
+  EXPECT_GE(lost, -1e-3);
   EXPECT_LE(lost, 1e-3);
 }
 
