@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <iterator>
 #include <optional>
 
 #include "ir/dump.hpp"
@@ -58,6 +59,9 @@ constexpr int64_t kExactMaxVectors = 256;
 constexpr double kExactSeconds = 30;
 constexpr double kPlannerGap = 5e-3;
 constexpr double kPlannerSeconds = 20;
+// SARSOP's trial schedule for it: fixed here, not the solvers' default, since the controller it
+// yields is part of what the model means (and of its hash).
+constexpr double kPlannerTrialRatios[] = {0.7, 0.35};
 
 diag::Expected<core::SolveResult> RunSolver(const solve::SolverOptions& o, const ir::Model& h) {
   auto solver = solve::MakeSolver(o);
@@ -89,9 +93,7 @@ diag::Expected<sema::PlannerSolution> SolvePlanner(const ir::Model& h, const std
   o.time_limit = kPlannerSeconds;
   o.threads = 1;
   o.point.precision = std::max(1e-12, kPlannerGap * r_max / (1.0 - h.discount));
-  // The trials' schedule is part of what the model means (its controller, hence its hash), so
-  // it is fixed here rather than following the solvers' default.
-  o.point.trial_ratios = {0.7, 0.35};
+  o.point.trial_ratios.assign(std::begin(kPlannerTrialRatios), std::end(kPlannerTrialRatios));
   auto result = RunSolver(o, h);
   if (!result) return diag::Error(what + ": its POMDP: " + result.error().message);
   take(*result);

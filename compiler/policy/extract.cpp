@@ -385,7 +385,7 @@ diag::Expected<PolicyGraph> Extract(const ir::Model& m, const core::ValueFunctio
   bool cut = false;
   PolicyGraph g = ByBeliefs(m, vf, start_vec, belief_eval.stop, eval.threads, &cut);
   Finish(m, g, Visits{}, 0, belief_eval, rep);
-  if (cut && rep.evaluated) {  // not the belief method's graph: the start node closes it
+  if (cut && rep.evaluated) {  // cut, the graph is still closed and evaluated: say how it was cut
     rep.message += std::string(rep.message.empty() ? "" : "; ") +
                    "the belief method's graph was cut by the time limit (its open nodes return to the start)";
   }

@@ -150,60 +150,50 @@ void AlphaSet::RemoveUnkept(const std::vector<char>& keep) {
 
 int AlphaSet::TailBest(const SparseBelief& b, size_t from, double* best, int worker) const {
   const size_t n = alphas_.size() - from, K = b.idx.size();
-  // The exact value of vector j at b: the products summed in the order of b's entries, the same
-  // bits every time.
-  auto exact = [&](size_t j) {
-    const double* v = alphas_[j].v.data();
-    double t = 0;
-    for (size_t k = 0; k < K; ++k) t += b.val[k] * v[b.idx[k]];
-    return t;
-  };
-  int pos = -1;
-  if (max_abs_ > kMaxScreened) {
-    for (size_t j = from; j < alphas_.size(); ++j)
-      if (const double v = exact(j); v > *best) {
-        *best = v;
-        pos = static_cast<int>(j);
-      }
-    return pos;
-  }
-  // Screened on the float copy (half the bytes of doubles: the scan is bound by memory), summed
-  // in doubles. Each approximate value is within e of the exact one: the floats' rounding, at
-  // most 2^-24 of each entry, and the two sums' rounding, at most n u of the weighted entries'
-  // magnitudes (u = 2^-53), with a margin; the weights sum to w. Only the vectors within 2e of
-  // the largest approximate value can be the best, and only those are summed exactly, in
-  // position order, so the answer is the full exact scan's to the last bit (ties: lowest
-  // position).
+  // The exact value of a vector is b.Dot(v): the products summed in the order of b's entries,
+  // the same bits every time. With entries beyond float's range every vector is summed so.
+  const bool screened = max_abs_ <= kMaxScreened;
   std::vector<double>& buf = out_[worker];
-  buf.assign(n, 0.0);
-  double* out = buf.data();
-  double w = 0;
-  auto row_of = [&](size_t k) { return rows_.get() + static_cast<size_t>(b.idx[k]) * capacity_ + from; };
-  size_t k = 0;
-  // Four rows at a time (their order does not matter here): a quarter of the passes over out,
-  // four streams from memory at once.
-  for (; k + 4 <= K; k += 4) {
-    const double w0 = b.val[k], w1 = b.val[k + 1], w2 = b.val[k + 2], w3 = b.val[k + 3];
-    w += w0 + w1 + w2 + w3;
-    const float *r0 = row_of(k), *r1 = row_of(k + 1), *r2 = row_of(k + 2), *r3 = row_of(k + 3);
-    for (size_t j = 0; j < n; ++j)
-      out[j] += (w0 * static_cast<double>(r0[j]) + w1 * static_cast<double>(r1[j])) +
-                (w2 * static_cast<double>(r2[j]) + w3 * static_cast<double>(r3[j]));
+  double e = 0, floor = 0;
+  if (screened) {
+    // Screened on the float copy (half the bytes of doubles: the scan is bound by memory),
+    // summed in doubles. Each approximate value is within e of the exact one: the floats'
+    // rounding, at most 2^-24 of each entry, and the two sums' rounding, at most nnz(b) u of
+    // the weighted entries' magnitudes (u = 2^-53), with a margin; the weights sum to w. Only
+    // the vectors within 2e of the largest approximate value can be the best, and only those
+    // are summed exactly, in position order, so the answer is the full exact scan's to the last
+    // bit (ties: lowest position).
+    buf.assign(n, 0.0);
+    double* out = buf.data();
+    double w = 0;
+    auto row_of = [&](size_t k) { return rows_.get() + static_cast<size_t>(b.idx[k]) * capacity_ + from; };
+    size_t k = 0;
+    // Four rows at a time (their order does not matter here): a quarter of the passes over out,
+    // four streams from memory at once.
+    for (; k + 4 <= K; k += 4) {
+      const double w0 = b.val[k], w1 = b.val[k + 1], w2 = b.val[k + 2], w3 = b.val[k + 3];
+      w += w0 + w1 + w2 + w3;
+      const float *r0 = row_of(k), *r1 = row_of(k + 1), *r2 = row_of(k + 2), *r3 = row_of(k + 3);
+      for (size_t j = 0; j < n; ++j)
+        out[j] += (w0 * static_cast<double>(r0[j]) + w1 * static_cast<double>(r1[j])) +
+                  (w2 * static_cast<double>(r2[j]) + w3 * static_cast<double>(r3[j]));
+    }
+    for (; k < K; ++k) {
+      const double wk = b.val[k];
+      w += wk;
+      const float* row = row_of(k);
+      for (size_t j = 0; j < n; ++j) out[j] += wk * static_cast<double>(row[j]);
+    }
+    e = 1.01 * w * (max_abs_ * (6.0e-8 + 2.3e-16 * static_cast<double>(K)) + 1e-40);
+    double top = -std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < n; ++j) top = std::max(top, out[j]);
+    if (top + e <= *best) return -1;  // no vector of the tail beats *best
+    floor = top - 2 * e;
   }
-  for (; k < K; ++k) {
-    const double wk = b.val[k];
-    w += wk;
-    const float* row = row_of(k);
-    for (size_t j = 0; j < n; ++j) out[j] += wk * static_cast<double>(row[j]);
-  }
-  const double e = 1.01 * w * (max_abs_ * (6.0e-8 + 2.3e-16 * static_cast<double>(K)) + 1e-40);
-  double top = -std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j < n; ++j) top = std::max(top, out[j]);
-  if (top + e <= *best) return -1;  // no vector of the tail beats *best
-  const double floor = top - 2 * e;
+  int pos = -1;
   for (size_t j = 0; j < n; ++j)
-    if (out[j] >= floor && out[j] + e > *best)
-      if (const double v = exact(from + j); v > *best) {
+    if (!screened || (buf[j] >= floor && buf[j] + e > *best))
+      if (const double v = b.Dot(alphas_[from + j].v); v > *best) {
         *best = v;
         pos = static_cast<int>(from + j);
       }

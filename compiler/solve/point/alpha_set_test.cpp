@@ -107,8 +107,7 @@ std::pair<double, int> ExactBest(const AlphaSet& set, const SparseBelief& b) {
   double best = -std::numeric_limits<double>::infinity();
   int pos = -1;
   for (size_t j = 0; j < set.size(); ++j) {
-    double t = 0;
-    for (size_t k = 0; k < b.idx.size(); ++k) t += b.val[k] * set.alphas()[j].v[b.idx[k]];
+    const double t = b.Dot(set.alphas()[j].v);
     if (t > best) {
       best = t;
       pos = static_cast<int>(j);
@@ -163,12 +162,8 @@ TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
         ASSERT_EQ(set.Value(beliefs[i], &got_pos), value) << "scale " << scale << " step " << step;
         ASSERT_EQ(got_pos, pos) << "scale " << scale << " step " << step;
         ASSERT_EQ(set.Value(beliefs[i], &caches[i]), value) << "scale " << scale << " step " << step;
-        for (size_t j = 0; j < set.size(); ++j) {
-          double t = 0;
-          for (size_t k = 0; k < beliefs[i].idx.size(); ++k)
-            t += beliefs[i].val[k] * set.alphas()[j].v[beliefs[i].idx[k]];
-          ties += static_cast<int>(j) != pos && t == value;
-        }
+        for (size_t j = 0; j < set.size(); ++j)
+          ties += static_cast<int>(j) != pos && beliefs[i].Dot(set.alphas()[j].v) == value;
       }
     }
     if (scale == 10.0) {
