@@ -120,6 +120,9 @@ TEST(Run, GraphVectorsForTheBeliefRuntimeHoldTheCertifiedValue) {
     const ir::Model m = support::LoadModel(path);
     Options o;
     o.solver.solver = "sarsop";
+    // A gap of 5e-3 keeps 4x3.95's graph small (30 nodes; at 1e-3 it has 2,208, and 4,000
+    // simulated runs of its belief runtime take 10 minutes under the sanitizers).
+    o.solver.point.precision = 5e-3;
     o.merge_within_gap = true;
     auto r = pipeline::Run(m, o);
     ASSERT_TRUE(r.ok()) << r.error().message;
