@@ -1,6 +1,7 @@
 #include "solve/point/alpha_set.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 namespace ipomdpc::solve::point {
@@ -32,7 +33,63 @@ constexpr double kMaxScreened = 1e36;
 // The copy's entry: clamped first, since a double beyond float's range does not convert (its
 // value is never read then: the set scans exactly).
 float ToFloat(double x) { return static_cast<float>(std::max(-3e38, std::min(3e38, x))); }
+
+// The screening kernel: out[j] += sum_k w[k] rows_k[j] for j < m, where rows_k = base +
+// idx[k] stride. Four rows at a time in float (the four products and their two levels of sums;
+// a quarter of the passes over out, four streams at once), each group's sum added to out in
+// double. TailBest's error bound covers these roundings, with or without fused multiply-adds.
+using ScreenFn = void (*)(const float* base, const int32_t* idx, const float* w, size_t K, size_t stride, size_t m,
+                          double* out);
+
+template <int kUnused = 0>
+inline __attribute__((always_inline)) void ScreenBody(const float* base, const int32_t* idx, const float* w, size_t K,
+                                                      size_t stride, size_t m, double* out) {
+  size_t k = 0;
+  for (; k + 4 <= K; k += 4) {
+    const float w0 = w[k], w1 = w[k + 1], w2 = w[k + 2], w3 = w[k + 3];
+    const float* r0 = base + static_cast<size_t>(idx[k]) * stride;
+    const float* r1 = base + static_cast<size_t>(idx[k + 1]) * stride;
+    const float* r2 = base + static_cast<size_t>(idx[k + 2]) * stride;
+    const float* r3 = base + static_cast<size_t>(idx[k + 3]) * stride;
+    for (size_t j = 0; j < m; ++j)
+      out[j] += static_cast<double>((w0 * r0[j] + w1 * r1[j]) + (w2 * r2[j] + w3 * r3[j]));
+  }
+  for (; k < K; ++k) {
+    const float wk = w[k];
+    const float* r = base + static_cast<size_t>(idx[k]) * stride;
+    for (size_t j = 0; j < m; ++j) out[j] += static_cast<double>(wk * r[j]);
+  }
+}
+
+void ScreenPortable(const float* base, const int32_t* idx, const float* w, size_t K, size_t stride, size_t m,
+                    double* out) {
+  ScreenBody(base, idx, w, K, stride, m, out);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define IPOMDPC_SCREEN_AVX2 1
+// The same loop for AVX2 (eight floats per instruction instead of four), chosen at run time.
+__attribute__((target("avx2,fma"))) void ScreenAvx2(const float* base, const int32_t* idx, const float* w, size_t K,
+                                                     size_t stride, size_t m, double* out) {
+  ScreenBody(base, idx, w, K, stride, m, out);
+}
+#endif
+
+ScreenFn BestScreen() {
+#ifdef IPOMDPC_SCREEN_AVX2
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return ScreenAvx2;
+#endif
+  return ScreenPortable;
+}
+
+ScreenFn& Screen() {
+  static ScreenFn fn = BestScreen();
+  return fn;
+}
 }  // namespace
+
+void AlphaSet::UsePortableScreening(bool on) { Screen() = on ? ScreenPortable : BestScreen(); }
 
 std::vector<std::vector<SuccessorRef>> MakeRefs(const std::vector<std::vector<Successor>>& succ) {
   std::vector<std::vector<SuccessorRef>> refs(succ.size());
@@ -59,19 +116,12 @@ bool AlphaSet::Add(Alpha a) {
   if (num_states_ == 0) num_states_ = static_cast<int>(a.v.size());
   alphas_.push_back(std::move(a));
   if (archive_.size() > 2 * archive_collected_ + 64) CollectArchive();
-  const size_t k = alphas_.size();
-  if (k > capacity_ || 2 * k + 32 < capacity_) {
-    RebuildRows();
-  } else {
-    const size_t j = alphas_.size() - 1;
-    const double* v = alphas_.back().v.data();
-    for (int s = 0; s < num_states_; ++s) rows_[static_cast<size_t>(s) * capacity_ + j] = ToFloat(v[s]);
-  }
+  WriteColumn(alphas_.size() - 1);
   return true;
 }
 
 double AlphaSet::Bytes() const {
-  double b = static_cast<double>(capacity_) * num_states_ * sizeof(float);
+  double b = static_cast<double>(blocks_.size() * kBlock) * num_states_ * sizeof(float);
   auto one = [](const Alpha& a) {
     return static_cast<double>(a.v.size()) * sizeof(double) + 12.0 * a.witness.idx.size() +
            16.0 * a.next.size() + sizeof(Alpha);
@@ -82,36 +132,18 @@ double AlphaSet::Bytes() const {
 }
 
 double AlphaSet::BytesOfAdd() const {
-  const double vec = static_cast<double>(num_states_) * sizeof(double);
-  double b = vec + sizeof(Alpha) + 1024;
-  const size_t k = alphas_.size() + 1;
-  if (k > capacity_) b += static_cast<double>(k + k / 4 + 16 - capacity_) * num_states_ * sizeof(float);
+  double b = static_cast<double>(num_states_) * sizeof(double) + sizeof(Alpha) + 1024;
+  if (alphas_.size() + 1 > blocks_.size() * kBlock) b += static_cast<double>(kBlock) * num_states_ * sizeof(float);
   return b;
 }
 
-void AlphaSet::RebuildRows() {
-  // Room for a quarter more (the copy is |S| x capacity doubles: on RockSample[7,8], 12,545
-  // states, doubling made the vectors cost three times their size); shrunk after a large prune.
-  const size_t k = alphas_.size();
-  if (k > capacity_ || 2 * k + 32 < capacity_) capacity_ = k + k / 4 + 16;
-  // Freed first: the copy is rebuilt from the vectors, and holding the old and the new copy at
-  // once costs their sum (10^5 states, 1,500 vectors: 1.5 GB more at the peak). Not zeroed: only
-  // the first size() entries of a row are ever read, and each is written below.
-  rows_.reset();
-  rows_.reset(new float[static_cast<size_t>(num_states_) * capacity_]);
-  // In tiles of 64 vectors x 64 states, so that both the reads and the writes stay in cache
-  // (column by column, every write was a stride of capacity doubles: RockSample[7,8] spent a
-  // fifth of its time here and in the zeroing).
-  constexpr size_t kTile = 64;
+void AlphaSet::WriteColumn(size_t j) {
   const size_t S = static_cast<size_t>(num_states_);
-  for (size_t j0 = 0; j0 < k; j0 += kTile)
-    for (size_t s0 = 0; s0 < S; s0 += kTile) {
-      const size_t j1 = std::min(k, j0 + kTile), s1 = std::min(S, s0 + kTile);
-      for (size_t s = s0; s < s1; ++s) {
-        float* row = rows_.get() + s * capacity_;
-        for (size_t j = j0; j < j1; ++j) row[j] = ToFloat(alphas_[j].v[static_cast<Eigen::Index>(s)]);
-      }
-    }
+  // Not zeroed: only the columns of stored vectors are ever read, and each is written here.
+  while (blocks_.size() * kBlock <= j) blocks_.emplace_back(new float[S * kBlock]);
+  float* col = blocks_[j / kBlock].get() + j % kBlock;
+  const double* v = alphas_[j].v.data();
+  for (size_t s = 0; s < S; ++s) col[s * kBlock] = ToFloat(v[s]);
 }
 
 void AlphaSet::RemoveUnkept(const std::vector<char>& keep) {
@@ -125,78 +157,115 @@ void AlphaSet::RemoveUnkept(const std::vector<char>& keep) {
       Archive(std::move(alphas_[i]));
     }
   alphas_.resize(w);
-  if (!rows_) return;
-  // A copy now over twice too large is rebuilt smaller. Otherwise the kept columns move left,
-  // row by row: the same values in the same places, without reallocating and writing every
-  // column with a stride (a rebuild per removal was half the solver's time on search_and_safety
-  // at 10,240 states; SARSOP's pruning, each time the set grew by a tenth, did the same).
-  if (2 * w + 32 < capacity_) {
-    RebuildRows();
-    return;
-  }
-  // The columns before the first removed one stay; the rest are read from a list made once.
+  // The kept columns after the first removed one move left, state by state within each block
+  // they move to: the same values in the same places. (A rebuild of the whole copy per removal
+  // was half the solver's time on search_and_safety at 10,240 states.)
   size_t first = 0;
   while (first < before && keep[first]) ++first;
   std::vector<uint32_t>& from = moves_;
   from.clear();
   for (size_t i = first; i < before; ++i)
     if (keep[i]) from.push_back(static_cast<uint32_t>(i));
-  const size_t n = from.size();
-  for (int s = 0; s < num_states_; ++s) {
-    float* row = rows_.get() + static_cast<size_t>(s) * capacity_;
-    for (size_t t = 0; t < n; ++t) row[first + t] = row[from[t]];
+  // In runs of columns that move together (consecutive, within one block before and after):
+  // usually two per block, each a short memmove per state. In order of destination, a column is
+  // written only after every column read into it or before it (from[t] >= first + t, increasing).
+  const size_t S = static_cast<size_t>(num_states_), n = from.size();
+  for (size_t t0 = 0; t0 < n;) {
+    const size_t to = first + t0, src = from[t0];
+    size_t t1 = t0 + 1;
+    while (t1 < n && from[t1] == src + (t1 - t0) && (first + t1) % kBlock != 0 && (src + (t1 - t0)) % kBlock != 0) ++t1;
+    float* d = blocks_[to / kBlock].get() + to % kBlock;
+    const float* r = blocks_[src / kBlock].get() + src % kBlock;
+    const size_t len = (t1 - t0) * sizeof(float);
+    for (size_t s = 0; s < S; ++s) std::memmove(d + s * kBlock, r + s * kBlock, len);
+    t0 = t1;
   }
+  // Blocks no column uses any more are freed.
+  blocks_.resize((w + kBlock - 1) / kBlock);
 }
 
 int AlphaSet::TailBest(const SparseBelief& b, size_t from, double* best, int worker) const {
-  const size_t n = alphas_.size() - from, K = b.idx.size();
+  const size_t size = alphas_.size(), n = size - from, K = b.idx.size();
   // The exact value of a vector is b.Dot(v): the products summed in the order of b's entries,
   // the same bits every time. With entries beyond float's range every vector is summed so.
   const bool screened = max_abs_ <= kMaxScreened;
-  std::vector<double>& buf = out_[worker];
+  const double* approx = nullptr;
   double e = 0, floor = 0;
   if (screened) {
-    // Screened on the float copy (half the bytes of doubles: the scan is bound by memory),
-    // summed in doubles. Each approximate value is within e of the exact one: the floats'
-    // rounding, at most 2^-24 of each entry, and the two sums' rounding, at most nnz(b) u of
-    // the weighted entries' magnitudes (u = 2^-53), with a margin; the weights sum to w. Only
-    // the vectors within 2e of the largest approximate value can be the best, and only those
-    // are summed exactly, in position order, so the answer is the full exact scan's to the last
-    // bit (ties: lowest position).
-    buf.assign(n, 0.0);
-    double* out = buf.data();
+    // Screened on the float copy in float arithmetic (the scan is bound by memory and by the
+    // conversions), each group of four rows' sum added in double. Each approximate value is
+    // within e of the exact one: relative to the weighted entries' magnitudes (at most w M,
+    // the weights summing to w, M the largest |entry|), five float roundings (weight, entry,
+    // product, two sums: 5 2^-24 < 3.0e-7) and the double sums' (at most nnz(b) 2^-53), with a
+    // margin; and in absolute terms, float's underflow (2^-149 per operation, at most three per
+    // term). Only the vectors within 2e of the largest approximate value can be the best, and
+    // only those are summed exactly, in position order, so the answer is the full exact scan's
+    // to the last bit (ties: lowest position), whichever kernel screened.
+    Scratch& sc = scratch_[worker];
+    sc.out.assign(n, 0.0);
+    sc.w.resize(K);
     double w = 0;
-    auto row_of = [&](size_t k) { return rows_.get() + static_cast<size_t>(b.idx[k]) * capacity_ + from; };
-    size_t k = 0;
-    // Four rows at a time (their order does not matter here): a quarter of the passes over out,
-    // four streams from memory at once.
-    for (; k + 4 <= K; k += 4) {
-      const double w0 = b.val[k], w1 = b.val[k + 1], w2 = b.val[k + 2], w3 = b.val[k + 3];
-      w += w0 + w1 + w2 + w3;
-      const float *r0 = row_of(k), *r1 = row_of(k + 1), *r2 = row_of(k + 2), *r3 = row_of(k + 3);
-      for (size_t j = 0; j < n; ++j)
-        out[j] += (w0 * static_cast<double>(r0[j]) + w1 * static_cast<double>(r1[j])) +
-                  (w2 * static_cast<double>(r2[j]) + w3 * static_cast<double>(r3[j]));
+    for (size_t k = 0; k < K; ++k) {
+      sc.w[k] = static_cast<float>(b.val[k]);
+      w += b.val[k];
     }
-    for (; k < K; ++k) {
-      const double wk = b.val[k];
-      w += wk;
-      const float* row = row_of(k);
-      for (size_t j = 0; j < n; ++j) out[j] += wk * static_cast<double>(row[j]);
+    const ScreenFn screen = Screen();
+    for (size_t j = from; j < size;) {
+      const size_t c = j % kBlock, m = std::min(kBlock - c, size - j);
+      screen(blocks_[j / kBlock].get() + c, b.idx.data(), sc.w.data(), K, kBlock, m, sc.out.data() + (j - from));
+      j += m;
     }
-    e = 1.01 * w * (max_abs_ * (6.0e-8 + 2.3e-16 * static_cast<double>(K)) + 1e-40);
+    e = 1.01 * (w * max_abs_ * (3.0e-7 + 2.3e-16 * static_cast<double>(K)) +
+                static_cast<double>(K) * (max_abs_ + 1) * 1e-44);
+    approx = sc.out.data();
     double top = -std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < n; ++j) top = std::max(top, out[j]);
+    for (size_t j = 0; j < n; ++j) top = std::max(top, approx[j]);
     if (top + e <= *best) return -1;  // no vector of the tail beats *best
     floor = top - 2 * e;
   }
   int pos = -1;
-  for (size_t j = 0; j < n; ++j)
-    if (!screened || (buf[j] >= floor && buf[j] + e > *best))
-      if (const double v = b.Dot(alphas_[from + j].v); v > *best) {
+  if (!approx) {
+    for (size_t j = from; j < size; ++j)
+      if (const double v = b.Dot(alphas_[j].v); v > *best) {
         *best = v;
-        pos = static_cast<int>(from + j);
+        pos = static_cast<int>(j);
       }
+    return pos;
+  }
+  // The candidates (often a few dozen exact ties: vectors equal on the belief's support) are
+  // summed four at a time, each in b's order as b.Dot sums it: four independent chains of
+  // additions instead of one (a single sum is bound by the additions' latency), the same bits.
+  std::vector<uint32_t>& cand = scratch_[worker].cand;
+  cand.clear();
+  for (size_t j = 0; j < n; ++j)
+    if (approx[j] >= floor && approx[j] + e > *best) cand.push_back(static_cast<uint32_t>(from + j));
+  auto take = [&](uint32_t j, double v) {
+    if (v > *best) {
+      *best = v;
+      pos = static_cast<int>(j);
+    }
+  };
+  size_t c = 0;
+  for (; c + 4 <= cand.size(); c += 4) {
+    const double* v0 = alphas_[cand[c]].v.data();
+    const double* v1 = alphas_[cand[c + 1]].v.data();
+    const double* v2 = alphas_[cand[c + 2]].v.data();
+    const double* v3 = alphas_[cand[c + 3]].v.data();
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (size_t k = 0; k < K; ++k) {
+      const double wk = b.val[k];
+      const int32_t i = b.idx[k];
+      s0 += wk * v0[i];
+      s1 += wk * v1[i];
+      s2 += wk * v2[i];
+      s3 += wk * v3[i];
+    }
+    take(cand[c], s0);
+    take(cand[c + 1], s1);
+    take(cand[c + 2], s2);
+    take(cand[c + 3], s3);
+  }
+  for (; c < cand.size(); ++c) take(cand[c], b.Dot(alphas_[cand[c]].v));
   return pos;
 }
 

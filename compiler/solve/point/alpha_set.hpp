@@ -74,7 +74,10 @@ class AlphaSet {
   /// `worker` < workers(): concurrent calls with different workers (and caches) are safe.
   double Value(const SparseBelief& b, BestCache* cache, int worker = 0) const;
   /// Scratch for this many concurrent readers.
-  void SetWorkers(int n) { out_.resize(std::max<size_t>(1, static_cast<size_t>(n))); }
+  void SetWorkers(int n) { scratch_.resize(std::max<size_t>(1, static_cast<size_t>(n))); }
+  /// Screens with the portable kernel even where a vector unit's (AVX2) is available. The
+  /// results are the same bits either way; tests check both.
+  static void UsePortableScreening(bool on);
 
   /// Point backup at b. `succ[a]` lists the successors of b under a (with their best-vector
   /// caches when the caller keeps them).
@@ -107,9 +110,10 @@ class AlphaSet {
 
  private:
   /// The lowest position p >= from whose vector's value at b is the largest of [from, size()),
-  /// when that value is above *best (then *best becomes it); otherwise -1. Uses out_[worker].
+  /// when that value is above *best (then *best becomes it); otherwise -1. Uses scratch_[worker].
   int TailBest(const SparseBelief& b, size_t from, double* best, int worker) const;
-  void RebuildRows();
+  /// Writes vector j's column of the copy (adding a block when j is beyond the last).
+  void WriteColumn(size_t j);
   /// Keeps the vectors with keep[i] set, in order, with their columns of the copy; the others
   /// go to the archive.
   void RemoveUnkept(const std::vector<char>& keep);
@@ -123,17 +127,23 @@ class AlphaSet {
   std::vector<Alpha> archive_;  ///< removed vectors, sorted by id
   size_t archive_collected_ = 0;  ///< archive size after the last collection
   int64_t next_id_ = 0;
-  /// The vectors again, transposed and rounded to float: row s holds alpha_j(s) for
-  /// j = 0..size()-1 contiguously, so that screening many vectors at a sparse belief is a few
-  /// contiguous SIMD axpys instead of one gather per vector (TailBest sums the few that can be
-  /// best exactly, from the vectors).
-  std::unique_ptr<float[]> rows_;
-  size_t capacity_ = 0;
+  /// The vectors again, transposed and rounded to float, in blocks of kBlock vectors: block q
+  /// holds alpha_j(s) for j = q kBlock .. q kBlock + kBlock - 1 at s kBlock + j mod kBlock, so
+  /// that screening many vectors at a sparse belief reads a few contiguous runs per state instead
+  /// of one gather per vector (TailBest sums the few that can be best exactly, from the
+  /// vectors), and the copy grows by a block instead of being rebuilt.
+  static constexpr size_t kBlock = 64;
+  std::vector<std::unique_ptr<float[]>> blocks_;
   std::vector<char> keep_;  ///< Add's scratch: which vectors stay
   std::vector<uint32_t> moves_;  ///< RemoveUnkept's scratch: the kept columns that move
   int num_states_ = 0;
   double max_abs_ = 0;  ///< the largest |entry| of any vector added (TailBest's error bound)
-  mutable std::vector<std::vector<double>> out_ = std::vector<std::vector<double>>(1);  ///< per worker
+  struct Scratch {
+    std::vector<double> out;  ///< screened values of the tail
+    std::vector<float> w;     ///< the belief's weights as floats
+    std::vector<uint32_t> cand;  ///< positions to sum exactly
+  };
+  mutable std::vector<Scratch> scratch_ = std::vector<Scratch>(1);  ///< per worker
 };
 
 }  // namespace ipomdpc::solve::point

@@ -1,7 +1,7 @@
 // AlphaSet's bookkeeping against a plain list: pointwise-dominance pruning on insertion (with
-// its shortcuts: the sums and the witness entries compared first), Retain (compacted in place,
-// or rebuilt when the set shrank past half its copy), and the transposed copy read by Value
-// (rounded to float for screening: the answer must still be the exact scan's, to the bit).
+// its shortcuts: the sums and the witness entries compared first), Retain (compacted in place),
+// and the transposed copy read by Value (in blocks, rounded to float and screened in float
+// arithmetic: the answer must still be the exact scan's, to the bit, with either kernel).
 #include "solve/point/alpha_set.hpp"
 
 #include <gtest/gtest.h>
@@ -120,7 +120,8 @@ std::pair<double, int> ExactBest(const AlphaSet& set, const SparseBelief& b) {
 // a float keeps 6e-8), some exactly equal on the belief's support, others ahead by more: the
 // float screening cannot tell most of them apart, and the exact sums must decide, bit for bit,
 // through the cache too. From 1e36 on the floats could overflow: exact scans only.
-TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
+void CheckScreening() {
+  size_t largest = 0;
   for (const double scale : {10.0, -3e5, 1e37, 1e300}) {
     const int S = 300;
     Lcg rng;
@@ -135,7 +136,7 @@ TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
       }
     }
     int ties = 0;
-    for (int step = 0; step < 400; ++step) {
+    for (int step = 0; step < 700; ++step) {
       Alpha a;
       a.v.resize(S);
       // 0: near ties; 1: ahead by more; 2: the best vector at beliefs[1] on the first 150 states
@@ -150,9 +151,10 @@ TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
       a.witness.idx = {static_cast<int32_t>(rng.Below(S))};
       a.witness.val = {1.0};
       set.Add(std::move(a));
+      largest = std::max(largest, set.size());
       if (step % 7 == 3) {
         std::vector<char> keep(set.size());
-        for (auto& k : keep) k = rng.Uniform() < 0.8;
+        for (auto& k : keep) k = rng.Uniform() < 0.97;
         set.Retain(keep);
         if (set.size() == 0) continue;
       }
@@ -170,6 +172,14 @@ TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
       EXPECT_GT(ties, 0);  // exact ties occurred (the lowest position won them)
     }
   }
+  EXPECT_GT(largest, 130u);  // the copy's columns spanned three blocks, and Retain moved them across
+}
+
+TEST(AlphaSet, ScreenedValueIsTheExactScanToTheBit) {
+  CheckScreening();  // with the vector unit's kernel where the machine has one
+  AlphaSet::UsePortableScreening(true);
+  CheckScreening();
+  AlphaSet::UsePortableScreening(false);
 }
 
 }  // namespace
