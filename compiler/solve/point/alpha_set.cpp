@@ -4,6 +4,8 @@
 #include <cstring>
 #include <limits>
 
+#include "solve/point/cpu.hpp"
+
 namespace ipomdpc::solve::point {
 
 namespace {
@@ -66,9 +68,8 @@ void ScreenPortable(const float* base, const int32_t* idx, const float* w, size_
   ScreenBody(base, idx, w, K, stride, m, out);
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define IPOMDPC_SCREEN_AVX2 1
-// The same loop for AVX2 (eight floats per instruction instead of four), chosen at run time.
+#ifdef IPOMDPC_AVX2_KERNELS
+// The same loop for AVX2 (eight floats per instruction instead of four).
 __attribute__((target("avx2,fma"))) void ScreenAvx2(const float* base, const int32_t* idx, const float* w, size_t K,
                                                      size_t stride, size_t m, double* out) {
   ScreenBody(base, idx, w, K, stride, m, out);
@@ -76,9 +77,8 @@ __attribute__((target("avx2,fma"))) void ScreenAvx2(const float* base, const int
 #endif
 
 ScreenFn BestScreen() {
-#ifdef IPOMDPC_SCREEN_AVX2
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return ScreenAvx2;
+#ifdef IPOMDPC_AVX2_KERNELS
+  if (CpuRunsAvx2()) return ScreenAvx2;
 #endif
   return ScreenPortable;
 }

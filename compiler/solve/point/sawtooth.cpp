@@ -30,10 +30,14 @@ uint64_t SawtoothUpperBound::SupportBits(const SparseBelief& b) {
 double SawtoothUpperBound::MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits) const {
   for (size_t i = from; i < points_.size(); ++i) {
     if (static_cast<int>(i) == skip) continue;
-    const Point& p = points_[i];
     // A state of supp(b_i) outside supp(b) makes the ratio 0: the point gives nothing. The
-    // 64-bit support signatures find most such points without touching their entries.
-    if (p.support_bits & ~bits) continue;
+    // 64-bit support signatures find most such points without touching their entries, and the
+    // lowest state of supp(b_i) most others: RockSample's points at another cell of the grid
+    // (95% of the points scanned on RockSample[7,8], where supports of 256 states fill every
+    // bit of a signature).
+    const Probe& q = probes_[i];
+    if ((q.support_bits & ~bits) || dense[q.first] == 0) continue;
+    const Point& p = points_[i];
     double ratio = std::numeric_limits<double>::infinity();
     const size_t n = p.b.idx.size();
     const int32_t* idx = p.b.idx.data();
@@ -107,6 +111,12 @@ void SawtoothUpperBound::RecomputeExcess() {
   points_.erase(std::remove_if(points_.begin(), points_.end(),
                                [](const Point& p) { return p.excess >= 0; }),
                 points_.end());
+  RebuildProbes();
+}
+
+void SawtoothUpperBound::RebuildProbes() {
+  probes_.clear();
+  for (const auto& p : points_) probes_.push_back(ProbeOf(p.b));
 }
 
 bool SawtoothUpperBound::Update(const SparseBelief& b, double v, Cache* cache) {
@@ -123,8 +133,9 @@ bool SawtoothUpperBound::Update(const SparseBelief& b, double v, Cache* cache) {
   }
   double cur = cache ? Value(b, cache) : Value(b);
   if (v >= cur - 1e-12 * (1 + std::abs(cur))) return false;
-  Point p{b, v, v - b.Dot(corners_), next_id_++, SupportBits(b)};
+  Point p{b, v, v - b.Dot(corners_), next_id_++};
   if (p.excess >= 0) return false;
+  probes_.push_back(ProbeOf(b));
   points_.push_back(std::move(p));
   ++version_;
   if (points_.size() > 2 * pruned_size_ + 64) Prune();
@@ -167,6 +178,7 @@ void SawtoothUpperBound::Prune() {
       ++w;
     }
   points_.resize(w);
+  RebuildProbes();
   pruned_size_ = points_.size();
 }
 

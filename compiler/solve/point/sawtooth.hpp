@@ -53,9 +53,16 @@ class SawtoothUpperBound {
     double v;
     double excess;  ///< v - c . b  (< 0)
     int64_t id;
+  };
+  /// What MinTerm reads of every point before its entries, in an array of its own (read in
+  /// sequence: the points themselves are scattered in memory).
+  struct Probe {
     uint64_t support_bits;  ///< bit s % 64 set for every s in supp(b)
+    int32_t first;          ///< the lowest state of supp(b)
   };
   static uint64_t SupportBits(const SparseBelief& b);
+  static Probe ProbeOf(const SparseBelief& b) { return {SupportBits(b), b.idx.empty() ? 0 : b.idx[0]}; }
+  void RebuildProbes();
   /// min(0, min over points from position `from` of excess * ratio at b), b already scattered
   /// into `dense` (support signature `bits`).
   double MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits) const;
@@ -65,6 +72,7 @@ class SawtoothUpperBound {
   Eigen::VectorXd corners_;
   std::vector<Eigen::VectorXd> vectors_;
   std::vector<Point> points_;
+  std::vector<Probe> probes_;  ///< one per point, in the same order
   mutable std::vector<std::vector<double>> dense_;  ///< per worker, |S|, zero between calls
   size_t pruned_size_ = 0;
   uint64_t version_ = 0;
