@@ -37,14 +37,14 @@ WorkerPool::~WorkerPool() {
 
 void WorkerPool::Run(int n, const std::function<void(int, int)>& fn) {
   if (n <= 0) return;
-  const int workers = size();
-  if (workers == 1 || n == 1) {
+  if (size() == 1 || n == 1) {
     for (int i = 0; i < n; ++i) fn(i, 0);
     return;
   }
   // Every helper has finished the previous job (Run waited for them): the job fields are ours.
   fn_ = &fn;
   tasks_ = n;
+  next_.store(0, std::memory_order_relaxed);
   const uint64_t job = job_.load(std::memory_order_relaxed) + 1;
   // Sequentially consistent with the helpers' "sleeping" store and job re-check: either this
   // sees a helper asleep and wakes it, or the helper's re-check sees the job.
@@ -55,7 +55,7 @@ void WorkerPool::Run(int n, const std::function<void(int, int)>& fn) {
     std::lock_guard<std::mutex> lock(mu_);
     wake_.notify_all();
   }
-  for (int t = 0; t < n; t += workers) fn(t, 0);
+  for (int t; (t = next_.fetch_add(1, std::memory_order_relaxed)) < n;) fn(t, 0);
   auto all_done = [&] {
     for (auto& h : helpers_)
       if (h->done.load() != job) return false;
@@ -80,7 +80,6 @@ void WorkerPool::Run(int n, const std::function<void(int, int)>& fn) {
 void WorkerPool::Work(int worker) {
   Helper& me = *helpers_[worker - 1];
   uint64_t seen = 0;
-  const int workers = size();
   while (true) {
     uint64_t job = job_.load(std::memory_order_acquire);
     if (job == seen) {
@@ -104,7 +103,7 @@ void WorkerPool::Work(int worker) {
       }
     }
     if (quit_.load(std::memory_order_relaxed)) return;
-    for (int t = worker; t < tasks_; t += workers) (*fn_)(t, worker);
+    for (int t; (t = next_.fetch_add(1, std::memory_order_relaxed)) < tasks_;) (*fn_)(t, worker);
     seen = job;
     me.done.store(job);
     if (caller_sleeping_.load()) {

@@ -40,9 +40,13 @@ TEST(WorkerPool, CallerSleepsWhileAHelperIsSlow) {
   WorkerPool pool(2);
   const double cpu0 = ThreadCpuSeconds();
   const auto wall0 = std::chrono::steady_clock::now();
-  // Task 1 is the helper's: 300 ms asleep. The caller's task 0 returns at once.
-  pool.Run(2, [](int task, int) {
-    if (task == 1) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Each task waits (asleep) until both have started, so they run on different workers; the
+  // helper's then sleeps 300 ms, and the caller's returns at once.
+  std::atomic<int> started{0};
+  pool.Run(2, [&](int, int worker) {
+    started.fetch_add(1);
+    while (started.load() < 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (worker != 0) std::this_thread::sleep_for(std::chrono::milliseconds(300));
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double cpu = ThreadCpuSeconds() - cpu0;
