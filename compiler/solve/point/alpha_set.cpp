@@ -166,22 +166,50 @@ void AlphaSet::RemoveUnkept(const std::vector<char>& keep) {
   from.clear();
   for (size_t i = first; i < before; ++i)
     if (keep[i]) from.push_back(static_cast<uint32_t>(i));
-  // In runs of columns that move together (consecutive, within one block before and after):
-  // usually two per block, each a short memmove per state. In order of destination, a column is
-  // written only after every column read into it or before it (from[t] >= first + t, increasing).
+  // In runs of columns that move together (consecutive, within one block before and after).
+  // In order of destination, a column is written only after every column read into it or before
+  // it (from[t] >= first + t, increasing).
   const size_t S = static_cast<size_t>(num_states_), n = from.size();
+  struct Run {
+    size_t t0, t1;  ///< the columns from[t0..t1) move to first + t0 ..
+  };
+  std::vector<Run> runs;
   for (size_t t0 = 0; t0 < n;) {
-    const size_t to = first + t0, src = from[t0];
     size_t t1 = t0 + 1;
-    while (t1 < n && from[t1] == src + (t1 - t0) && (first + t1) % kBlock != 0 && (src + (t1 - t0)) % kBlock != 0) ++t1;
-    float* d = blocks_[to / kBlock].get() + to % kBlock;
-    const float* r = blocks_[src / kBlock].get() + src % kBlock;
-    const size_t len = (t1 - t0) * sizeof(float);
-    for (size_t s = 0; s < S; ++s) std::memmove(d + s * kBlock, r + s * kBlock, len);
+    while (t1 < n && from[t1] == from[t0] + (t1 - t0) && (first + t1) % kBlock != 0 && from[t1] % kBlock != 0) ++t1;
+    runs.push_back({t0, t1});
     t0 = t1;
   }
-  // Blocks no column uses any more are freed.
-  blocks_.resize((w + kBlock - 1) / kBlock);
+  auto column = [&](size_t j) { return blocks_[j / kBlock].get() + j % kBlock; };
+  if (8 * runs.size() <= n) {
+    // Long runs (a removal from Add: about two a block): a memmove per run and state.
+    for (const Run& r : runs) {
+      float* d = column(first + r.t0);
+      const float* src = column(from[r.t0]);
+      const size_t len = (r.t1 - r.t0) * sizeof(float);
+      for (size_t s = 0; s < S; ++s) std::memmove(d + s * kBlock, src + s * kBlock, len);
+    }
+  } else {
+    // Short runs (a prune that kept scattered columns): column by column within each block
+    // written, state by state (a memmove call per run and state was seconds per prune on
+    // RockSample[11,11], 249,856 states).
+    std::vector<const float*>& src = move_src_;
+    src.resize(n);
+    for (size_t t = 0; t < n; ++t) src[t] = column(from[t]);
+    for (size_t t0 = 0; t0 < n;) {
+      const size_t to = first + t0, t1 = std::min(n, t0 + (kBlock - to % kBlock));
+      float* d = column(to) - t0;
+      for (size_t s = 0; s < S; ++s) {
+        const size_t row = s * kBlock;
+        for (size_t t = t0; t < t1; ++t) d[row + t] = src[t][row];
+      }
+      t0 = t1;
+    }
+  }
+  // Blocks no column uses any more are freed, but one: a set whose size moves back and forth
+  // across a block's end would otherwise allocate and fault in a fresh block each time (on
+  // RockSample[11,11] a block is 64 MB; the kernel's page clearing was a third of the time).
+  blocks_.resize(std::min(blocks_.size(), (w + kBlock - 1) / kBlock + 1));
 }
 
 int AlphaSet::TailBest(const SparseBelief& b, size_t from, double* best, int worker) const {
@@ -411,11 +439,11 @@ void AlphaSet::CollectArchive() {
   archive_collected_ = archive_.size();
 }
 
-ValueFunction AlphaSet::Export(int num_states, int num_observations) const {
+ValueFunction AlphaSet::Export(int num_states, int num_observations) && {
   // The stored vectors first (in order), then the archived ones their plans reach (by id).
-  std::vector<const Alpha*> nodes;
-  for (const auto& a : alphas_) nodes.push_back(&a);
-  std::vector<const Alpha*> archived;
+  std::vector<Alpha*> nodes;
+  for (auto& a : alphas_) nodes.push_back(&a);
+  std::vector<Alpha*> archived;
   {
     std::vector<char> reached(archive_.size(), 0);
     std::vector<const Alpha*> stack;
@@ -456,9 +484,9 @@ ValueFunction AlphaSet::Export(int num_states, int num_observations) const {
   vf.rooted = true;
   vf.vectors.reserve(nodes.size());
   for (size_t i = 0; i < nodes.size(); ++i) {
-    const Alpha& a = *nodes[i];
+    Alpha& a = *nodes[i];
     AlphaVector v;
-    v.values = a.v;
+    v.values = std::move(a.v);
     v.action = a.action;
     // Dense witnesses (read by no stage after the solvers) only for small models: for large ones
     // they would double the export's memory.
@@ -469,6 +497,7 @@ ValueFunction AlphaSet::Export(int num_states, int num_observations) const {
       if (j < 0) vf.closed = false;  // a plan names a vector no longer known: not a graph
     vf.vectors.push_back(std::move(v));
   }
+  *this = AlphaSet();
   return vf;
 }
 

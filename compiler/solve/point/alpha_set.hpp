@@ -92,7 +92,10 @@ class AlphaSet {
   /// plans still reach, each with its successor per observation. Followed from any vector the
   /// plans form a policy graph whose value is at least that vector (each vector is the backup
   /// of the vectors its plan names, and the blind vectors are their self-loops' exact values).
-  ValueFunction Export(int num_states, int num_observations) const;
+  /// The vectors are moved, not copied, and the set is left empty: the solvers export once, at
+  /// the end (RockSample[11,11]'s 2 MB vectors took 16 s to copy, past the time limit, and
+  /// doubled the peak memory).
+  ValueFunction Export(int num_states, int num_observations) &&;
 
   /// Bytes of the stored and archived vectors and the transposed copy (approximate: the
   /// vectors' values, witnesses and plans).
@@ -136,6 +139,7 @@ class AlphaSet {
   std::vector<std::unique_ptr<float[]>> blocks_;
   std::vector<char> keep_;  ///< Add's scratch: which vectors stay
   std::vector<uint32_t> moves_;  ///< RemoveUnkept's scratch: the kept columns that move
+  std::vector<const float*> move_src_;  ///< and where they are
   int num_states_ = 0;
   double max_abs_ = 0;  ///< the largest |entry| of any vector added (TailBest's error bound)
   struct Scratch {

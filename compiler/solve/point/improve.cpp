@@ -164,7 +164,7 @@ ValueFunction ImproveAtBeliefs(const ir::Model& m, const ValueFunction& seed, co
   if (report) *report = r;
   // Only what the plans reach from the best vector at b0: the policy stage extracts and
   // evaluates every vector it is given.
-  ValueFunction all = set.Export(pm.num_states(), pm.num_observations());
+  ValueFunction all = std::move(set).Export(pm.num_states(), pm.num_observations());
   const int root = all.BestAt(m.start);
   std::vector<int> position(all.vectors.size(), -1), order{root};
   position[static_cast<size_t>(root)] = 0;
