@@ -27,11 +27,18 @@ diag::Expected<Certified> CertifyExtracted(const ir::Model& m, diag::Expected<co
   if (merged) {
     MinimizeOptions mo;
     mo.merge_tolerance = *opts.merge_tolerance;
+    bool merge_cut = false;
+    mo.stop = opts.eval.stop;
+    mo.merge_cut = &merge_cut;
     core::PolicyGraph g = Minimize(*extracted, mo);
-    // A large graph whose value the extraction already has (iterative evaluations: minutes on
-    // search_and_safety's 10,297-node graph) is kept whole when merging saves under 1% of it.
-    if (out.extract.evaluated && exact_dim > core::kDirectMaxDimUnbudgeted &&
-        static_cast<double>(g.num_nodes()) > 0.99 * exact.num_nodes()) {
+    if (merge_cut) {
+      merged = false;
+      out.notes += std::string("ipomdpc: note: not merged: merging within the tolerance was cut by ") +
+                   core::StopControl::CauseOf(opts.eval.stop) + "; the graph is kept whole\n";
+    } else if (out.extract.evaluated && exact_dim > core::kDirectMaxDimUnbudgeted &&
+               static_cast<double>(g.num_nodes()) > 0.99 * exact.num_nodes()) {
+      // A large graph whose value the extraction already has (iterative evaluations: minutes on
+      // search_and_safety's 10,297-node graph) is kept whole when merging saves under 1% of it.
       merged = false;
       if (g.num_nodes() < exact.num_nodes())  // nothing to say when merging saved nothing
         out.notes += "ipomdpc: note: not merged: merging within the tolerance " + ir::FormatDouble(*opts.merge_tolerance) +

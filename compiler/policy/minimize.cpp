@@ -161,7 +161,14 @@ core::PolicyGraph Minimize(const core::PolicyGraph& g0, const MinimizeOptions& o
     // same action whose value vector is within the tolerance (max norm), else starts a cluster.
     const double tol = *opts.merge_tolerance;
     std::vector<int> cls(n, -1), rep;
-    for (int v = 0; v < n; ++v) {
+    bool cut = false;
+    int64_t compared = 0;  // value vectors compared since the last poll of the clock
+    for (int v = 0; v < n && !cut; ++v) {
+      if (opts.stop && compared > 4096) {
+        compared = 0;
+        cut = opts.stop->ShouldStop();
+      }
+      compared += static_cast<int64_t>(rep.size());
       for (size_t c = 0; c < rep.size(); ++c) {
         const int r = rep[c];
         if (g.action[r] == g.action[v] && g.values[r].size() == g.values[v].size() &&
@@ -175,7 +182,11 @@ core::PolicyGraph Minimize(const core::PolicyGraph& g0, const MinimizeOptions& o
         rep.push_back(v);
       }
     }
-    g = CanonicalReachable(Quotient(g, cls, rep));
+    if (cut) {
+      if (opts.merge_cut) *opts.merge_cut = true;
+    } else {
+      g = CanonicalReachable(Quotient(g, cls, rep));
+    }
   }
   // Exact minimization: blocks of the coarsest stable partition; representative = lowest node
   // in canonical order; then renumber canonically.

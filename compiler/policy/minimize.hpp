@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/policy_graph.hpp"
+#include "core/stop.hpp"
 
 namespace ipomdpc::policy {
 
@@ -12,6 +13,12 @@ struct MinimizeOptions {
   /// Also merge nodes whose value vectors differ by at most this (max norm); the value lost must
   /// then be computed by exact evaluation.
   std::optional<double> merge_tolerance;
+  /// The merge (greedy: each node against the clusters so far, O(nodes x clusters x states)) polls
+  /// this and, stopped, is given up: the exact minimization of the unmerged graph is returned
+  /// and *merge_cut set. (A Perseus graph of a model at discount 0.99999 kept `compile
+  /// --time-limit 3` merging for minutes.)
+  const core::StopControl* stop = nullptr;
+  bool* merge_cut = nullptr;
 };
 
 /// Returns the minimal equivalent graph (unreachable nodes removed, start node first, nodes in

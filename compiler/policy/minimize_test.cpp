@@ -132,5 +132,36 @@ TEST(Minimize, MergeToleranceMergesCloseValueVectors) {
   EXPECT_EQ(Minimize(g, o).num_nodes(), 3);
 }
 
+// Stopped, the merge is given up (said in merge_cut) and the graph is minimized exactly; not
+// stopped, the same graph merges. A ring of 300 nodes with an aperiodic sequence of actions (no
+// two equivalent), values close in pairs: the merge compares each node with the clusters so far
+// (past its first poll of the clock).
+TEST(Minimize, MergeStoppedGivesTheExactMinimization) {
+  core::PolicyGraph g;
+  g.num_observations = 1;
+  const int n = 300;
+  for (int v = 0; v < n; ++v) {
+    g.action.push_back(static_cast<int>((static_cast<uint64_t>(v) * 2654435761u >> 7) % 2));
+    g.next.push_back((v + 1) % n);
+    g.values.push_back(Eigen::Vector2d(v / 2, 1e-3 * (v % 2)));
+  }
+  const core::PolicyGraph exact = Minimize(g);
+  MinimizeOptions o;
+  o.merge_tolerance = 0.5;
+  bool cut = false;
+  o.merge_cut = &cut;
+  const core::StopControl running(std::nullopt);
+  o.stop = &running;
+  EXPECT_LT(Minimize(g, o).num_nodes(), exact.num_nodes());
+  EXPECT_FALSE(cut);
+  const core::StopControl expired(0.0);
+  o.stop = &expired;
+  const core::PolicyGraph m = Minimize(g, o);
+  EXPECT_TRUE(cut);
+  EXPECT_EQ(m.num_nodes(), exact.num_nodes());
+  EXPECT_EQ(m.next, exact.next);
+  EXPECT_EQ(m.action, exact.action);
+}
+
 }  // namespace
 }  // namespace ipomdpc::policy
