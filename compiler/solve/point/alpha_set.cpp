@@ -43,7 +43,6 @@ float ToFloat(double x) { return static_cast<float>(std::max(-3e38, std::min(3e3
 using ScreenFn = void (*)(const float* base, const int32_t* idx, const float* w, size_t K, size_t stride, size_t m,
                           double* out);
 
-template <int kUnused = 0>
 inline __attribute__((always_inline)) void ScreenBody(const float* base, const int32_t* idx, const float* w, size_t K,
                                                       size_t stride, size_t m, double* out) {
   size_t k = 0;
@@ -251,22 +250,15 @@ int AlphaSet::TailBest(const SparseBelief& b, size_t from, double* best, int wor
     if (top + e <= *best) return -1;  // no vector of the tail beats *best
     floor = top - 2 * e;
   }
-  int pos = -1;
-  if (!approx) {
-    for (size_t j = from; j < size; ++j)
-      if (const double v = b.Dot(alphas_[j].v); v > *best) {
-        *best = v;
-        pos = static_cast<int>(j);
-      }
-    return pos;
-  }
-  // The candidates (often a few dozen exact ties: vectors equal on the belief's support) are
-  // summed four at a time, each in b's order as b.Dot sums it: four independent chains of
-  // additions instead of one (a single sum is bound by the additions' latency), the same bits.
+  // The candidates (screened: often a few dozen exact ties, vectors equal on the belief's
+  // support; unscreened: all) are summed four at a time, each in b's order as b.Dot sums it:
+  // four independent chains of additions instead of one (a single sum is bound by the
+  // additions' latency), the same bits.
   std::vector<uint32_t>& cand = scratch_[worker].cand;
   cand.clear();
   for (size_t j = 0; j < n; ++j)
-    if (approx[j] >= floor && approx[j] + e > *best) cand.push_back(static_cast<uint32_t>(from + j));
+    if (!approx || (approx[j] >= floor && approx[j] + e > *best)) cand.push_back(static_cast<uint32_t>(from + j));
+  int pos = -1;
   auto take = [&](uint32_t j, double v) {
     if (v > *best) {
       *best = v;

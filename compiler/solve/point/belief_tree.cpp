@@ -218,12 +218,10 @@ bool SearchState::VectorFits() const {
 }
 
 SolveResult SearchState::Finish(const std::string& solver, int iterations, bool converged) {
-  // The bounds and the last progress line first: the export empties the set.
-  const double lower = Lower(root()), upper = Upper(root());
-  const int64_t peak = std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size()));
-  ReportProgress(solver, true);
-  SolveResult res = FinishRun(std::move(lower_).Export(pm_.num_states(), pm_.num_observations()), solver, iterations,
-                              converged, lower, upper, peak, stop_, finish_);
+  SolveResult res = FinishRun([&] { return std::move(lower_).Export(pm_.num_states(), pm_.num_observations()); },
+                              solver, iterations, converged, Lower(root()), Upper(root()),
+                              std::max<int64_t>(peak_vectors, static_cast<int64_t>(lower_.size())), stop_, finish_,
+                              [&] { ReportProgress(solver, true); });
   pm_.ReportKernels(&res.stats);
   res.stats.memory_refused_vectors = refused_;
   res.stats.memory_stopped = memory_stopped_;

@@ -55,10 +55,10 @@ bool FinishReserve::OutOfTime(const StopControl& stop, size_t vectors, double ex
 
 double TreeTeardownSeconds(size_t nodes) { return 1.2e-6 * static_cast<double>(nodes); }
 
-SolveResult FinishRun(ValueFunction vf, const std::string& solver, int iterations, bool converged, double lower,
-                      double upper, int64_t peak_vectors, const StopControl& stop, const FinishReserve& finish) {
+SolveResult FinishRun(const std::function<ValueFunction()>& take_vectors, const std::string& solver, int iterations,
+                      bool converged, double lower, double upper, int64_t peak_vectors, const StopControl& stop,
+                      const FinishReserve& finish, const std::function<void()>& report) {
   SolveResult res;
-  res.value_function = std::move(vf);
   res.stats.solver = solver;
   res.stats.iterations = iterations;
   res.stats.converged = converged;
@@ -68,9 +68,11 @@ SolveResult FinishRun(ValueFunction vf, const std::string& solver, int iteration
   res.stats.interrupted = StopControl::Interrupted();
   res.stats.timed_out = !converged && !res.stats.interrupted && (stop.TimedOut() || finish.hit());
   res.stats.peak_vectors = peak_vectors;
+  report();
   if (res.stats.interrupted)  // said even without progress lines
     std::fprintf(stderr, "%s: interrupted; returning the best policy so far (lower %.9g, upper %.9g)\n",
                  solver.c_str(), lower, upper);
+  res.value_function = take_vectors();
   return res;
 }
 

@@ -60,10 +60,11 @@ double TreeTeardownSeconds(size_t nodes);
 
 /// The end of a point-based run: the lower bound's vectors with the stats at b0 (the bounds,
 /// converged, timed out at the limit or for the reserve, or interrupted; the peak vector count).
-/// An interrupt is said on stderr even without progress lines (after the caller's final
-/// progress line).
-SolveResult FinishRun(ValueFunction vf, const std::string& solver, int iterations, bool converged, double lower,
-                      double upper, int64_t peak_vectors, const StopControl& stop, const FinishReserve& finish);
+/// `report` writes the final progress line; an interrupt is then said on stderr even without
+/// progress lines. `take_vectors` is called last (the export empties the solver's set).
+SolveResult FinishRun(const std::function<ValueFunction()>& take_vectors, const std::string& solver, int iterations,
+                      bool converged, double lower, double upper, int64_t peak_vectors, const StopControl& stop,
+                      const FinishReserve& finish, const std::function<void()>& report);
 
 /// The point-based solvers' random generator: core's SplitMix64 (the same stream on every
 /// platform and library, unlike std::uniform_real_distribution).
