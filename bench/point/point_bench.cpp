@@ -1,8 +1,8 @@
 // point_bench MODEL SOLVER SECONDS [PRECISION] [-D NAME=VALUE ...]
 // Runs one point-based solver on one model (.pomdp/.POMDP, or .ipomdp with -D parameters) for
 // SECONDS of *CPU time* of this process (or until the gap at b0 is below PRECISION, default
-// 1e-3) and prints one JSON line: the bounds at b0 after 1, 10 and 60 CPU seconds (the last
-// values reported before each mark), the CPU time at which the gap first fell below 5% and 1% of
+// 1e-3) and prints one JSON line: the bounds at b0 after 1, 10 and 60 CPU seconds and after a
+// quarter of SECONDS (the last values reported before each mark), the CPU time at which the gap first fell below 5% and 1% of
 // |upper| (null if never), the final bounds, the number of vectors and the peak resident memory
 // of the process (VmHWM), plus the model's size and load time (CPU) and the memory after loading.
 // CPU time, not wall time, because the benchmark machine is shared: on a loaded 2-core machine
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   const double load_seconds = load_clock.Elapsed(), load_cpu = CpuSeconds() - load_cpu0;
   const long rss_loaded = StatusKiB("VmRSS:"), peak_loaded = PeakRssKiB();
   const double marks[] = {1, 10, 60};
-  std::optional<std::pair<double, double>> at_mark[3];
+  std::optional<std::pair<double, double>> at_mark[3], at_quarter;
   std::pair<double, double> last{NAN, NAN};
   std::optional<double> time_to_1pct, time_to_5pct, first_report;
   double cpu0 = 0;
@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
     if (!wall && t >= budget) core::StopControl::Interrupt();
     for (int i = 0; i < 3; ++i)
       if (t <= marks[i]) at_mark[i] = std::make_pair(lo, up);
+    if (t <= budget / 4) at_quarter = std::make_pair(lo, up);
     last = {lo, up};
     const double gap = up - lo;
     if (!time_to_1pct && gap <= 0.01 * std::abs(up)) time_to_1pct = t;
@@ -189,6 +190,11 @@ int main(int argc, char** argv) {
     else
       j[k] = nullptr;
   }
+  // The trace is thinned (a row up to 12% of the time before the mark); this is the last report.
+  if (at_quarter && last_t >= budget / 4)
+    j["bounds_at_quarter"] = {at_quarter->first, at_quarter->second};
+  else
+    j["bounds_at_quarter"] = nullptr;
   j["time_to_5pct_gap"] = time_to_5pct ? nlohmann::json(*time_to_5pct) : nlohmann::json(nullptr);
   j["time_to_1pct_gap"] = time_to_1pct ? nlohmann::json(*time_to_1pct) : nlohmann::json(nullptr);
   j["seconds"] = last_t;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Equal-time comparison with APPL SARSOP on the same model files, in one run: our sarsop's bounds
-# at b0 after T/4 and T CPU seconds (point_bench's trace: the last values reported before each
+# at b0 after T/4 and T CPU seconds (point_bench's JSON: the last values reported before each
 # mark) against pomdpsol's after --timeout T/4 and --timeout T (the last row of its progress
 # table). One table row per model, with whether both of our bounds are at least as tight at T,
 # and at T/4 against SARSOP's at T.
@@ -33,15 +33,8 @@ sarsop_at() {  # MODEL SECONDS -> "lower upper" of pomdpsol's last progress row 
 echo "| model | ours at $quarter s | ours at $T s | SARSOP at $quarter s | SARSOP at $T s | ours at $T >= SARSOP at $T | ours at $quarter >= SARSOP at $T |"
 echo "|---|---|---|---|---|---|---|"
 for m in $MODELS; do
-  POINT_BENCH_TRACE="$tmp/trace" "$bench" "$m" sarsop "$T" 1e-3 >"$tmp/ours.json"
-  read -r ql qu < <(python3 - "$tmp/trace" "$quarter" <<'PY'
-import sys
-rows = [l.split() for l in open(sys.argv[1]) if not l.startswith("#")]
-at = [r for r in rows if float(r[0]) <= float(sys.argv[2])]
-r = at[-1] if at else ["nan", "nan", "nan"]
-print(f"{float(r[1]):.6g} {float(r[2]):.6g}")
-PY
-)
+  "$bench" "$m" sarsop "$T" 1e-3 >"$tmp/ours.json"
+  read -r ql qu < <(python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['bounds_at_quarter'] or [float('nan')]*2; print(f'{b[0]:.6g} {b[1]:.6g}')" "$tmp/ours.json")
   read -r fl fu < <(python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(f\"{j['lower']:.6g} {j['upper']:.6g}\")" "$tmp/ours.json")
   read -r sql squ < <(sarsop_at "$m" "$quarter")
   read -r sl su < <(sarsop_at "$m" "$T")
