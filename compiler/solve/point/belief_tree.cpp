@@ -36,18 +36,29 @@ SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const St
   NodeFor(SparseBelief::FromDense(m.start), 0);
 }
 
-void SearchState::Refresh(int n) {
+void SearchState::Refresh(int n, int upper_action) {
   if (!pm_.pool() || !nodes_[n].expanded) return;
+  // Entries 2 child + (whether its upper bound is read next), merged per child.
   children_.clear();
-  for (const auto& edges : nodes_[n].edges)
-    for (const Edge& e : edges) children_.push_back(e.child);
+  const auto& all = nodes_[n].edges;
+  for (size_t a = 0; a < all.size(); ++a) {
+    const int upper = upper_action < 0 || static_cast<int>(a) == upper_action;
+    for (const Edge& e : all[a]) children_.push_back(2 * e.child + upper);
+  }
   std::sort(children_.begin(), children_.end());
-  children_.erase(std::unique(children_.begin(), children_.end()), children_.end());
+  size_t kept = 0;
+  for (int c : children_) {
+    if (kept > 0 && children_[kept - 1] / 2 == c / 2)
+      children_[kept - 1] |= c & 1;
+    else
+      children_[kept++] = c;
+  }
+  children_.resize(kept);
   if (children_.size() < 2) return;
   pm_.pool()->Run(static_cast<int>(children_.size()), [&](int task, int worker) {
-    TreeNode& c = nodes_[children_[task]];
+    TreeNode& c = nodes_[children_[task] / 2];
     lower_.Value(c.b, &c.lcache, worker);
-    upper_.Value(c.b, &c.ucache, worker);
+    if (children_[task] & 1) upper_.Value(c.b, &c.ucache, worker);
   });
 }
 
@@ -135,7 +146,10 @@ double SearchState::Q(int n, int a, double (SearchState::*bound)(int)) {
 
 void SearchState::Backup(int n, int descended) {
   Expand(n);
-  Refresh(n);
+  // The upper Q of the actions not descended is taken as it was (below): their children's
+  // upper bounds are not read, so not refreshed (on hallway that was 4/5 of the children's
+  // sawtooth scans, for nodes a trial may never pass again).
+  Refresh(n, descended);
   const int A = pm_.num_actions();
   ++backups;
   // Lower bound: a point backup with the children's cached best vectors.

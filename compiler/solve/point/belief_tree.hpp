@@ -54,9 +54,10 @@ class SearchState {
   void Expand(int n);
   /// Brings the bounds cached at n's children up to date (the new vectors and points since their
   /// last look), the children split over the workers: what a trial step and a backup at n read
-  /// next. Each child is refreshed by one worker with its own scratch, so the values do not
-  /// depend on the thread count.
-  void Refresh(int n);
+  /// next. With `upper_action` >= 0 only that action's children get their upper bound refreshed
+  /// (every child its lower one). Each child is refreshed by one worker with its own scratch, so
+  /// the values do not depend on the thread count.
+  void Refresh(int n, int upper_action = -1);
   double Lower(int n) { return lower_.Value(nodes_[n].b, &nodes_[n].lcache); }
   double Upper(int n);
   /// Backs up both bounds at n (expanding it); refreshes q_lower / q_upper. With `descended`
