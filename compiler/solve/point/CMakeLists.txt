@@ -19,7 +19,8 @@ if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_point_test SOURCES point_solvers_test.cpp LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_test_support)
   ipomdpc_add_test(solve_point_sparse_kernels_test SOURCES sparse_kernels_test.cpp
     LIBS ipomdpc_solve ipomdpc_solve_point ipomdpc_test_support)
-  ipomdpc_add_test(solve_point_alpha_set_test SOURCES alpha_set_test.cpp LIBS ipomdpc_solve_point)
+  ipomdpc_add_test(solve_point_alpha_set_test SOURCES alpha_set_test.cpp LIBS ipomdpc_solve_point ipomdpc_test_support)
+  ipomdpc_add_test(solve_point_sawtooth_test SOURCES sawtooth_test.cpp LIBS ipomdpc_solve_point ipomdpc_test_support)
 endif()
 if(IPOMDPC_BUILD_TESTS)
   ipomdpc_add_test(solve_point_benchmarks_test SOURCES point_benchmarks_test.cpp improve_test.cpp

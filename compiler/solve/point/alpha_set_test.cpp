@@ -11,17 +11,12 @@
 #include <utility>
 #include <vector>
 
+#include "support/lcg.hpp"
+
 namespace ipomdpc::solve::point {
 namespace {
 
-struct Lcg {  // a fixed generator: the same cases on every machine
-  uint64_t x = 7;
-  double Uniform() {
-    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(x >> 11) / 9007199254740992.0;
-  }
-  int Below(int n) { return static_cast<int>(Uniform() * n); }
-};
+using testing::Lcg;
 
 bool Geq(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   for (Eigen::Index i = 0; i < a.size(); ++i)

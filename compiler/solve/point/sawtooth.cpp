@@ -27,32 +27,48 @@ uint64_t SawtoothUpperBound::SupportBits(const SparseBelief& b) {
   return bits;
 }
 
-double SawtoothUpperBound::MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits) const {
+double SawtoothUpperBound::MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits,
+                                   int64_t* arg) const {
   for (size_t i = from; i < points_.size(); ++i) {
     if (static_cast<int>(i) == skip) continue;
     // A state of supp(b_i) outside supp(b) makes the ratio 0: the point gives nothing. The
     // 64-bit support signatures find most such points without touching their entries, and the
-    // lowest state of supp(b_i) most others: RockSample's points at another cell of the grid
+    // state of the first entry most others: RockSample's points at another cell of the grid
     // (95% of the points scanned on RockSample[7,8], where supports of 256 states fill every
     // bit of a signature).
     const Probe& q = probes_[i];
     if ((q.support_bits & ~bits) || dense[q.first] == 0) continue;
-    const Point& p = points_[i];
     double ratio = std::numeric_limits<double>::infinity();
-    const size_t n = p.b.idx.size();
-    const int32_t* idx = p.b.idx.data();
-    const double* val = p.b.val.data();
-    for (size_t k = 0; k < n; ++k) {
-      double r = dense[idx[k]] / val[k];
+    const Entry* e = entries_.data() + q.begin;
+    for (uint32_t k = 0; k < q.size; ++k) {
+      double r = dense[e[k].s] / e[k].v;
       if (r < ratio) {
         ratio = r;
-        if (p.excess * ratio >= best) break;  // cannot beat the best any more
+        if (q.excess * ratio >= best) break;  // cannot beat the best any more
       }
     }
-    double t = p.excess * ratio;
-    if (t < best) best = t;
+    double t = q.excess * ratio;
+    if (t < best) {
+      best = t;
+      if (arg) *arg = points_[i].id;
+    }
   }
   return best;
+}
+
+bool SawtoothUpperBound::BestSurvivesCorners(const Cache& cache) const {
+  // A long run of changes since: scanning the points is about as cheap as checking them all.
+  constexpr uint64_t kMaxChanges = 64;
+  if (cache.corner_version > corner_version_ || corner_version_ - cache.corner_version > kMaxChanges)
+    return false;
+  if (cache.best_point < 0) return true;  // no term below 0, and terms only went up
+  auto it = std::lower_bound(points_.begin(), points_.end(), cache.best_point,
+                             [](const Point& p, int64_t id) { return p.id < id; });
+  if (it == points_.end() || it->id != cache.best_point) return false;  // removed since
+  const auto& idx = it->b.idx;
+  for (uint64_t v = cache.corner_version; v < corner_version_; ++v)
+    if (std::binary_search(idx.begin(), idx.end(), corner_changes_[v])) return false;
+  return true;
 }
 
 double SawtoothUpperBound::SawtoothOnly(const SparseBelief& b, int skip) const {
@@ -75,8 +91,10 @@ double SawtoothUpperBound::Value(const SparseBelief& b, Cache* cache, int worker
   }
   size_t from = 0;
   double best = 0;
-  if (cache->corner_version == corner_version_) {
+  int64_t arg = -1;
+  if (cache->corner_version == corner_version_ || BestSurvivesCorners(*cache)) {
     best = cache->best_term;
+    arg = cache->best_point;
     auto it = std::upper_bound(points_.begin(), points_.end(), cache->scanned_upto,
                                [](int64_t x, const Point& p) { return x < p.id; });
     from = static_cast<size_t>(it - points_.begin());
@@ -84,10 +102,11 @@ double SawtoothUpperBound::Value(const SparseBelief& b, Cache* cache, int worker
   if (from < points_.size()) {
     std::vector<double>& dense = dense_[worker];
     for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = b.val[k];
-    best = MinTerm(from, -1, best, dense.data(), SupportBits(b));
+    best = MinTerm(from, -1, best, dense.data(), SupportBits(b), &arg);
     for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = 0;
   }
   cache->best_term = best;
+  cache->best_point = arg;
   cache->corner_version = corner_version_;
   cache->scanned_upto = next_id_ - 1;
   return std::min(b.Dot(corners_) + best, cache->vectors_value);
@@ -107,16 +126,50 @@ double SawtoothUpperBound::Value(const SparseBelief& b) const {
 }
 
 void SawtoothUpperBound::RecomputeExcess() {
-  for (auto& p : points_) p.excess = p.v - p.b.Dot(corners_);
-  points_.erase(std::remove_if(points_.begin(), points_.end(),
-                               [](const Point& p) { return p.excess >= 0; }),
-                points_.end());
-  RebuildProbes();
+  std::vector<char> keep(points_.size(), 1);
+  bool all = true;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    Point& p = points_[i];
+    p.excess = p.v - p.b.Dot(corners_);
+    probes_[i].excess = p.excess;
+    if (p.excess >= 0) keep[i] = 0, all = false;
+  }
+  if (!all) Compact(keep);
 }
 
-void SawtoothUpperBound::RebuildProbes() {
-  probes_.clear();
-  for (const auto& p : points_) probes_.push_back(ProbeOf(p.b));
+void SawtoothUpperBound::Compact(const std::vector<char>& keep) {
+  size_t w = 0, live = 0;
+  for (size_t i = 0; i < points_.size(); ++i)
+    if (keep[i]) {
+      if (w != i) {
+        points_[w] = std::move(points_[i]);
+        probes_[w] = probes_[i];
+      }
+      live += probes_[w].size;
+      ++w;
+    }
+  points_.resize(w);
+  probes_.resize(w);
+  // The removed points' entries stay in place until they are most of the array.
+  if (entries_.size() <= 2 * live + 1024) return;
+  std::vector<Entry> kept;
+  kept.reserve(live);
+  for (Probe& q : probes_) {
+    const uint64_t begin = kept.size();
+    kept.insert(kept.end(), entries_.begin() + static_cast<std::ptrdiff_t>(q.begin),
+                entries_.begin() + static_cast<std::ptrdiff_t>(q.begin + q.size));
+    q.begin = begin;
+  }
+  entries_.swap(kept);
+}
+
+void SawtoothUpperBound::AddProbe(const Point& p) {
+  Probe q{SupportBits(p.b), p.excess, entries_.size(), static_cast<uint32_t>(p.b.nnz()), 0};
+  for (size_t k = 0; k < p.b.idx.size(); ++k) entries_.push_back({p.b.val[k], p.b.idx[k]});
+  std::sort(entries_.begin() + static_cast<std::ptrdiff_t>(q.begin), entries_.end(),
+            [](const Entry& x, const Entry& y) { return x.v > y.v || (x.v == y.v && x.s < y.s); });
+  if (q.size > 0) q.first = entries_[q.begin].s;
+  probes_.push_back(q);
 }
 
 bool SawtoothUpperBound::Update(const SparseBelief& b, double v, Cache* cache) {
@@ -124,6 +177,7 @@ bool SawtoothUpperBound::Update(const SparseBelief& b, double v, Cache* cache) {
     int s = b.idx[0];
     if (v < corners_[s]) {
       corners_[s] = v;
+      corner_changes_.push_back(s);
       RecomputeExcess();
       ++version_;
       ++corner_version_;
@@ -135,7 +189,7 @@ bool SawtoothUpperBound::Update(const SparseBelief& b, double v, Cache* cache) {
   if (v >= cur - 1e-12 * (1 + std::abs(cur))) return false;
   Point p{b, v, v - b.Dot(corners_), next_id_++};
   if (p.excess >= 0) return false;
-  probes_.push_back(ProbeOf(b));
+  AddProbe(p);
   points_.push_back(std::move(p));
   ++version_;
   if (points_.size() > 2 * pruned_size_ + 64) Prune();
@@ -168,17 +222,11 @@ void SawtoothUpperBound::Prune() {
     if (others <= points_[i].v + 1e-12) {
       // Remove i now so that later tests do not rely on it.
       points_[i].excess = 0;  // excess 0 contributes nothing
+      probes_[i].excess = 0;
       keep[i] = 0;
     }
   }
-  size_t w = 0;
-  for (size_t i = 0; i < points_.size(); ++i)
-    if (keep[i]) {
-      if (w != i) points_[w] = std::move(points_[i]);
-      ++w;
-    }
-  points_.resize(w);
-  RebuildProbes();
+  Compact(keep);
   pruned_size_ = points_.size();
 }
 

@@ -21,9 +21,15 @@ class SawtoothUpperBound {
 
   double Value(const SparseBelief& b) const;
   /// What a caller remembers about U at one belief: the points are only ever added (a removed
-  /// point's bound stays true) so only newer points need scanning, until a corner changes.
+  /// point's bound stays true) so only newer points need scanning. A corner's change (it only
+  /// goes down) raises the excess of the points whose support holds that state and leaves the
+  /// others': while the point giving best_term is still stored and none of the corners changed
+  /// since is in its support, best_term is still the minimum over the scanned points (every
+  /// other term only went up, in floating point too), so only newer points are scanned; otherwise
+  /// every point is.
   struct Cache {
     double best_term = 0;           ///< min over scanned points of excess * ratio
+    int64_t best_point = -1;        ///< id of the point giving best_term (-1: none, best_term 0)
     int64_t scanned_upto = -1;      ///< points with id <= this were scanned
     uint64_t corner_version = UINT64_MAX;
     double vectors_value = 0;       ///< max_a fib_a . b (computed once)
@@ -54,18 +60,35 @@ class SawtoothUpperBound {
     double excess;  ///< v - c . b  (< 0)
     int64_t id;
   };
-  /// What MinTerm reads of every point before its entries, in an array of its own (read in
-  /// sequence: the points themselves are scattered in memory).
+  /// A point's entry as MinTerm reads it: b_i(s) and s.
+  struct Entry {
+    double v;
+    int32_t s;
+  };
+  /// What MinTerm reads of every point, in arrays of their own, read in sequence (the points'
+  /// own entries are scattered in memory): the support signature, the point's excess, and its
+  /// entries, largest b_i(s) first. The ratio is a minimum, the same whatever the order, but
+  /// the scan of a point stops at the first entry that rules it out, and that is most often one
+  /// where b_i(s) is large (hallway: 5.4 entries read of 44 in state order).
   struct Probe {
     uint64_t support_bits;  ///< bit s % 64 set for every s in supp(b)
-    int32_t first;          ///< the lowest state of supp(b)
+    double excess;          ///< the point's excess (0 once Prune drops it)
+    uint64_t begin;         ///< its entries in entries_
+    uint32_t size;
+    int32_t first;          ///< the state of its first entry (the largest b_i(s))
   };
   static uint64_t SupportBits(const SparseBelief& b);
-  static Probe ProbeOf(const SparseBelief& b) { return {SupportBits(b), b.idx.empty() ? 0 : b.idx[0]}; }
-  void RebuildProbes();
+  /// Appends p's probe and entries.
+  void AddProbe(const Point& p);
+  /// Keeps the points (and probes) with keep[i] set, in order.
+  void Compact(const std::vector<char>& keep);
   /// min(0, min over points from position `from` of excess * ratio at b), b already scattered
   /// into `dense` (support signature `bits`).
-  double MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits) const;
+  /// `*arg` becomes the id of the point giving a new minimum (unchanged when none does).
+  double MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits,
+                 int64_t* arg = nullptr) const;
+  /// Whether the corners changed since version `v` leave cache's best_term the minimum.
+  bool BestSurvivesCorners(const Cache& cache) const;
   double SawtoothOnly(const SparseBelief& b, int skip) const;
   void RecomputeExcess();
 
@@ -73,10 +96,12 @@ class SawtoothUpperBound {
   std::vector<Eigen::VectorXd> vectors_;
   std::vector<Point> points_;
   std::vector<Probe> probes_;  ///< one per point, in the same order
+  std::vector<Entry> entries_;
   mutable std::vector<std::vector<double>> dense_;  ///< per worker, |S|, zero between calls
   size_t pruned_size_ = 0;
   uint64_t version_ = 0;
   uint64_t corner_version_ = 0;
+  std::vector<int32_t> corner_changes_;  ///< the state whose corner changed, per corner version
   int64_t next_id_ = 0;
 };
 
