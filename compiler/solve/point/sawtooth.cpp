@@ -40,11 +40,24 @@ double SawtoothUpperBound::MinTerm(size_t from, int skip, double best, const dou
     if ((q.support_bits & ~bits) || dense[q.first] == 0) continue;
     double ratio = std::numeric_limits<double>::infinity();
     const Entry* e = entries_.data() + q.begin;
-    for (uint32_t k = 0; k < q.size; ++k) {
-      double r = dense[e[k].s] / e[k].v;
+    bool out = false;  // cannot beat the best any more
+    for (uint32_t k = 0; k < q.size && !out; ++k) {
+      const double r = dense[e[k].s] / e[k].v;
       if (r < ratio) {
         ratio = r;
-        if (q.excess * ratio >= best) break;  // cannot beat the best any more
+        out = q.excess * ratio >= best;
+      }
+    }
+    if (out) continue;
+    if (q.whole) {  // the rest, in state order (the prefix again: the minimum is the same)
+      const SparseBelief& pb = points_[i].b;
+      const size_t n = pb.idx.size();
+      for (size_t k = 0; k < n; ++k) {
+        const double r = dense[pb.idx[k]] / pb.val[k];
+        if (r < ratio) {
+          ratio = r;
+          if (q.excess * ratio >= best) break;
+        }
       }
     }
     double t = q.excess * ratio;
@@ -164,11 +177,15 @@ void SawtoothUpperBound::Compact(const std::vector<char>& keep) {
 }
 
 void SawtoothUpperBound::AddProbe(const Point& p) {
-  Probe q{SupportBits(p.b), p.excess, entries_.size(), static_cast<uint32_t>(p.b.nnz()), 0};
-  for (size_t k = 0; k < p.b.idx.size(); ++k) entries_.push_back({p.b.val[k], p.b.idx[k]});
-  std::sort(entries_.begin() + static_cast<std::ptrdiff_t>(q.begin), entries_.end(),
-            [](const Entry& x, const Entry& y) { return x.v > y.v || (x.v == y.v && x.s < y.s); });
-  if (q.size > 0) q.first = entries_[q.begin].s;
+  const size_t n = p.b.idx.size(), k = std::min<size_t>(n, kPrefix);
+  Probe q{SupportBits(p.b), p.excess, entries_.size(), static_cast<uint32_t>(k), 0, n > k};
+  std::vector<Entry>& all = add_scratch_;
+  all.clear();
+  for (size_t j = 0; j < n; ++j) all.push_back({p.b.val[j], p.b.idx[j]});
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k), all.end(),
+                    [](const Entry& x, const Entry& y) { return x.v > y.v || (x.v == y.v && x.s < y.s); });
+  entries_.insert(entries_.end(), all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k));
+  if (k > 0) q.first = all[0].s;
   probes_.push_back(q);
 }
 

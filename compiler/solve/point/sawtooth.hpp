@@ -65,17 +65,21 @@ class SawtoothUpperBound {
     double v;
     int32_t s;
   };
-  /// What MinTerm reads of every point, in arrays of their own, read in sequence (the points'
-  /// own entries are scattered in memory): the support signature, the point's excess, and its
-  /// entries, largest b_i(s) first. The ratio is a minimum, the same whatever the order, but
-  /// the scan of a point stops at the first entry that rules it out, and that is most often one
-  /// where b_i(s) is large (hallway: 5.4 entries read of 44 in state order).
+  /// What MinTerm reads of every point first, in arrays of their own, read in sequence (the
+  /// points' own entries are scattered in memory): the support signature, the point's excess,
+  /// and its kPrefix largest entries, largest b_i(s) first. The ratio is a minimum, the same in
+  /// any order, but the entry that rules a point out is most often one where b_i(s) is large
+  /// (hallway: 5.4 entries read of 44 in state order); only a point the prefix leaves in is
+  /// read whole, from its own belief. The whole entries again would have cost RockSample[11,11]
+  /// 0.8 GB.
+  static constexpr size_t kPrefix = 4;
   struct Probe {
     uint64_t support_bits;  ///< bit s % 64 set for every s in supp(b)
     double excess;          ///< the point's excess (0 once Prune drops it)
-    uint64_t begin;         ///< its entries in entries_
-    uint32_t size;
+    uint64_t begin;         ///< its prefix in entries_
+    uint32_t size;          ///< the prefix's length
     int32_t first;          ///< the state of its first entry (the largest b_i(s))
+    bool whole;             ///< the point has entries beyond the prefix
   };
   static uint64_t SupportBits(const SparseBelief& b);
   /// Appends p's probe and entries.
@@ -97,6 +101,7 @@ class SawtoothUpperBound {
   std::vector<Point> points_;
   std::vector<Probe> probes_;  ///< one per point, in the same order
   std::vector<Entry> entries_;
+  std::vector<Entry> add_scratch_;
   mutable std::vector<std::vector<double>> dense_;  ///< per worker, |S|, zero between calls
   size_t pruned_size_ = 0;
   uint64_t version_ = 0;
