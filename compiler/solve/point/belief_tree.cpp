@@ -33,6 +33,7 @@ SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const St
   upper_ = InitSearchBounds(pm_, m, stop, &lower_);
   lower_.SetWorkers(pm_.workers());
   upper_.SetWorkers(pm_.workers());
+  upper_.SetInterrupt([this] { return OutOfTime(); });
   NodeFor(SparseBelief::FromDense(m.start), 0);
 }
 

@@ -27,10 +27,8 @@ uint64_t SawtoothUpperBound::SupportBits(const SparseBelief& b) {
   return bits;
 }
 
-double SawtoothUpperBound::MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits,
-                                   int64_t* arg) const {
+double SawtoothUpperBound::MinTerm(size_t from, double best, const double* dense, uint64_t bits, int64_t* arg) const {
   for (size_t i = from; i < points_.size(); ++i) {
-    if (static_cast<int>(i) == skip) continue;
     // A state of supp(b_i) outside supp(b) makes the ratio 0: the point gives nothing. The
     // 64-bit support signatures find most such points without touching their entries, and the
     // state of the first entry most others: RockSample's points at another cell of the grid
@@ -38,35 +36,37 @@ double SawtoothUpperBound::MinTerm(size_t from, int skip, double best, const dou
     // bit of a signature).
     const Probe& q = probes_[i];
     if ((q.support_bits & ~bits) || dense[q.first] == 0) continue;
-    double ratio = std::numeric_limits<double>::infinity();
-    const Entry* e = entries_.data() + q.begin;
-    bool out = false;  // cannot beat the best any more
-    for (uint32_t k = 0; k < q.size && !out; ++k) {
-      const double r = dense[e[k].s] / e[k].v;
-      if (r < ratio) {
-        ratio = r;
-        out = q.excess * ratio >= best;
-      }
-    }
-    if (out) continue;
-    if (q.whole) {  // the rest, in state order (the prefix again: the minimum is the same)
-      const SparseBelief& pb = points_[i].b;
-      const size_t n = pb.idx.size();
-      for (size_t k = 0; k < n; ++k) {
-        const double r = dense[pb.idx[k]] / pb.val[k];
-        if (r < ratio) {
-          ratio = r;
-          if (q.excess * ratio >= best) break;
-        }
-      }
-    }
-    double t = q.excess * ratio;
-    if (t < best) {
-      best = t;
-      if (arg) *arg = points_[i].id;
-    }
+    if (Lowers(i, dense, &best) && arg) *arg = points_[i].id;
   }
   return best;
+}
+
+bool SawtoothUpperBound::Lowers(size_t i, const double* dense, double* best) const {
+  const Probe& q = probes_[i];
+  double ratio = std::numeric_limits<double>::infinity();
+  const Entry* e = entries_.data() + q.begin;
+  for (uint32_t k = 0; k < q.size; ++k) {
+    const double r = dense[e[k].s] / e[k].v;
+    if (r < ratio) {
+      ratio = r;
+      if (q.excess * ratio >= *best) return false;  // cannot beat the best any more
+    }
+  }
+  if (q.whole) {  // the rest, in state order (the prefix again: the minimum is the same)
+    const SparseBelief& pb = points_[i].b;
+    const size_t n = pb.idx.size();
+    for (size_t k = 0; k < n; ++k) {
+      const double r = dense[pb.idx[k]] / pb.val[k];
+      if (r < ratio) {
+        ratio = r;
+        if (q.excess * ratio >= *best) return false;
+      }
+    }
+  }
+  const double t = q.excess * ratio;
+  if (!(t < *best)) return false;
+  *best = t;
+  return true;
 }
 
 bool SawtoothUpperBound::BestSurvivesCorners(const Cache& cache) const {
@@ -84,10 +84,10 @@ bool SawtoothUpperBound::BestSurvivesCorners(const Cache& cache) const {
   return true;
 }
 
-double SawtoothUpperBound::SawtoothOnly(const SparseBelief& b, int skip) const {
+double SawtoothUpperBound::SawtoothOnly(const SparseBelief& b) const {
   std::vector<double>& dense = dense_[0];
   for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = b.val[k];
-  double best = MinTerm(0, skip, 0.0, dense.data(), SupportBits(b));
+  double best = MinTerm(0, 0.0, dense.data(), SupportBits(b));
   for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = 0;
   return b.Dot(corners_) + best;
 }
@@ -115,7 +115,7 @@ double SawtoothUpperBound::Value(const SparseBelief& b, Cache* cache, int worker
   if (from < points_.size()) {
     std::vector<double>& dense = dense_[worker];
     for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = b.val[k];
-    best = MinTerm(from, -1, best, dense.data(), SupportBits(b), &arg);
+    best = MinTerm(from, best, dense.data(), SupportBits(b), &arg);
     for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = 0;
   }
   cache->best_term = best;
@@ -126,7 +126,7 @@ double SawtoothUpperBound::Value(const SparseBelief& b, Cache* cache, int worker
 }
 
 double SawtoothUpperBound::Value(const SparseBelief& b) const {
-  double v = SawtoothOnly(b, -1);
+  double v = SawtoothOnly(b);
   if (!vectors_.empty()) {
     double m = -std::numeric_limits<double>::infinity();
     for (const auto& vec : vectors_) {
@@ -231,14 +231,37 @@ double SawtoothUpperBound::Backup(const PointModel& pm, const SparseBelief& b,
 
 void SawtoothUpperBound::Prune() {
   // A point is redundant when the others already give a bound at least as low at it.
-  // Newer points tend to be tighter: test from the oldest, and drop as we go.
-  std::vector<char> keep(points_.size(), 1);
-  std::vector<Point> kept;
-  for (size_t i = 0; i < points_.size(); ++i) {
-    double others = SawtoothOnly(points_[i].b, static_cast<int>(i));
-    if (others <= points_[i].v + 1e-12) {
-      // Remove i now so that later tests do not rely on it.
-      points_[i].excess = 0;  // excess 0 contributes nothing
+  // Newer points tend to be tighter: test from the oldest, and drop as we go. Only the points
+  // whose first entry's state is in supp(b_i) can give anything at b_i (MinTerm skips the
+  // others), so the candidates are read off a list of the points by that state: on TagAvoid,
+  // 47,000 points were 2.2e9 probes, 14 s with the solver's clock stopped.
+  const size_t n = points_.size();
+  const size_t S = static_cast<size_t>(corners_.size());
+  std::vector<uint32_t> start(S + 1, 0), by_first(n);
+  for (const Probe& q : probes_) ++start[static_cast<size_t>(q.first) + 1];
+  for (size_t s = 0; s < S; ++s) start[s + 1] += start[s];
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < n; ++i) by_first[fill[static_cast<size_t>(probes_[i].first)]++] = static_cast<uint32_t>(i);
+  }
+  std::vector<char> keep(n, 1);
+  std::vector<double>& dense = dense_[0];
+  for (size_t i = 0; i < n; ++i) {
+    // Cut by the clock, the points not yet tested are kept, which is always sound.
+    if (interrupt_ && i % 64 == 63 && interrupt_()) break;
+    const SparseBelief& b = points_[i].b;
+    for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = b.val[k];
+    const uint64_t bits = probes_[i].support_bits;
+    double best = 0;
+    for (int32_t s : b.idx)
+      for (uint32_t c = start[static_cast<size_t>(s)]; c < start[static_cast<size_t>(s) + 1]; ++c) {
+        const uint32_t j = by_first[c];
+        if (j != i && !(probes_[j].support_bits & ~bits)) Lowers(j, dense.data(), &best);
+      }
+    for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = 0;
+    if (b.Dot(corners_) + best <= points_[i].v + 1e-12) {
+      // Removed now so that later tests do not rely on it (excess 0 contributes nothing).
+      points_[i].excess = 0;
       probes_[i].excess = 0;
       keep[i] = 0;
     }

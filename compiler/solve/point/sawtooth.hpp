@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "solve/point/belief.hpp"
@@ -48,8 +49,11 @@ class SawtoothUpperBound {
                 const std::vector<std::vector<Successor>>& succ, std::vector<double>* q) const;
   /// Increases whenever the bound changes (lets callers cache values).
   uint64_t version() const { return version_; }
-  /// Removes interior points that the other points (and the vectors) already imply.
+  /// Removes interior points that the other points (and the vectors) already imply. Update
+  /// calls it when the set has doubled; `interrupt` (SetInterrupt) cuts it short.
   void Prune();
+  /// Polled while pruning: true stops the pass (the points not yet tested are kept).
+  void SetInterrupt(std::function<bool()> interrupt) { interrupt_ = std::move(interrupt); }
   size_t size() const { return points_.size(); }
   const Eigen::VectorXd& corners() const { return corners_; }
 
@@ -86,14 +90,15 @@ class SawtoothUpperBound {
   void AddProbe(const Point& p);
   /// Keeps the points (and probes) with keep[i] set, in order.
   void Compact(const std::vector<char>& keep);
-  /// min(0, min over points from position `from` of excess * ratio at b), b already scattered
-  /// into `dense` (support signature `bits`).
-  /// `*arg` becomes the id of the point giving a new minimum (unchanged when none does).
-  double MinTerm(size_t from, int skip, double best, const double* dense, uint64_t bits,
-                 int64_t* arg = nullptr) const;
+  /// min(best, min over points from position `from` of excess * ratio at b), b already
+  /// scattered into `dense` (support signature `bits`). `*arg` becomes the id of the point
+  /// giving a new minimum (unchanged when none does).
+  double MinTerm(size_t from, double best, const double* dense, uint64_t bits, int64_t* arg = nullptr) const;
+  /// Whether point i's term at the belief in `dense` is below *best (then *best becomes it).
+  bool Lowers(size_t i, const double* dense, double* best) const;
   /// Whether the corners changed since version `v` leave cache's best_term the minimum.
   bool BestSurvivesCorners(const Cache& cache) const;
-  double SawtoothOnly(const SparseBelief& b, int skip) const;
+  double SawtoothOnly(const SparseBelief& b) const;
   void RecomputeExcess();
 
   Eigen::VectorXd corners_;
@@ -108,6 +113,7 @@ class SawtoothUpperBound {
   uint64_t corner_version_ = 0;
   std::vector<int32_t> corner_changes_;  ///< the state whose corner changed, per corner version
   int64_t next_id_ = 0;
+  std::function<bool()> interrupt_;
 };
 
 }  // namespace ipomdpc::solve::point

@@ -111,5 +111,48 @@ TEST(Sawtooth, CachesStayExactThroughCornerChanges) {
   EXPECT_GT(added, 600);
 }
 
+// Prune (the candidates read off a list of the points by their first entry's state) against
+// its definition: each point in turn, oldest first, dropped when the points still kept give a
+// bound at least as low at it.
+TEST(Sawtooth, PruneDropsWhatTheOtherPointsImply) {
+  const int S = 30;
+  Lcg rng{5};
+  Eigen::VectorXd corners = Eigen::VectorXd::Constant(S, 10.0);
+  SawtoothUpperBound ub(corners, {});
+  std::vector<RefPoint> pts;
+  size_t pruned_size = 0;
+  int prunes = 0, dropped = 0;
+  for (int step = 0; step < 1500; ++step) {
+    // Supports of 2..6 states out of 30: many points' supports hold others'.
+    SparseBelief b = RandomBelief(rng, S, 6);
+    const double v = ub.Value(b) - 0.5 * rng.Uniform() - 1e-6;
+    if (!ub.Update(b, v)) continue;
+    pts.push_back({b, v});
+    if (pts.size() > 2 * pruned_size + 64) {  // Update's own trigger
+      std::vector<RefPoint> kept = pts;
+      for (size_t i = 0; i < kept.size();) {
+        std::vector<RefPoint> others(kept.begin(), kept.end());
+        others.erase(others.begin() + static_cast<std::ptrdiff_t>(i));
+        if (Formula(corners, others, kept[i].b) <= kept[i].v + 1e-12) {
+          kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(i));
+          ++dropped;
+        } else {
+          ++i;
+        }
+      }
+      pts = kept;
+      pruned_size = pts.size();
+      ++prunes;
+    }
+    ASSERT_EQ(ub.size(), pts.size()) << "step " << step;
+  }
+  for (int k = 0; k < 300; ++k) {
+    const SparseBelief b = RandomBelief(rng, S, 12);
+    EXPECT_NEAR(ub.Value(b), Formula(corners, pts, b), 1e-12);
+  }
+  EXPECT_GE(prunes, 3);
+  EXPECT_GT(dropped, 50);
+}
+
 }  // namespace
 }  // namespace ipomdpc::solve::point
