@@ -44,24 +44,23 @@ double SawtoothUpperBound::MinTerm(size_t from, double best, const double* dense
 bool SawtoothUpperBound::Lowers(size_t i, const double* dense, double* best) const {
   const Probe& q = probes_[i];
   double ratio = std::numeric_limits<double>::infinity();
-  const Entry* e = entries_.data() + q.begin;
-  for (uint32_t k = 0; k < q.size; ++k) {
-    const double r = dense[e[k].s] / e[k].v;
-    if (r < ratio) {
-      ratio = r;
-      if (q.excess * ratio >= *best) return false;  // cannot beat the best any more
-    }
-  }
-  if (q.whole) {  // the rest, in state order (the prefix again: the minimum is the same)
-    const SparseBelief& pb = points_[i].b;
-    const size_t n = pb.idx.size();
+  // Folds n entries into the ratio; false as soon as the point cannot beat the best any more.
+  auto fold = [&](size_t n, const auto& state, const auto& value) {
     for (size_t k = 0; k < n; ++k) {
-      const double r = dense[pb.idx[k]] / pb.val[k];
+      const double r = dense[state(k)] / value(k);
       if (r < ratio) {
         ratio = r;
         if (q.excess * ratio >= *best) return false;
       }
     }
+    return true;
+  };
+  const Entry* e = entries_.data() + q.begin;
+  if (!fold(q.size, [e](size_t k) { return e[k].s; }, [e](size_t k) { return e[k].v; })) return false;
+  if (q.whole) {  // the rest, in state order (the prefix again: the minimum is the same)
+    const SparseBelief& pb = points_[i].b;
+    if (!fold(pb.idx.size(), [&pb](size_t k) { return pb.idx[k]; }, [&pb](size_t k) { return pb.val[k]; }))
+      return false;
   }
   const double t = q.excess * ratio;
   if (!(t < *best)) return false;
@@ -140,14 +139,15 @@ double SawtoothUpperBound::Value(const SparseBelief& b) const {
 
 void SawtoothUpperBound::RecomputeExcess() {
   std::vector<char> keep(points_.size(), 1);
-  bool all = true;
+  bool removed = false;
   for (size_t i = 0; i < points_.size(); ++i) {
-    Point& p = points_[i];
-    p.excess = p.v - p.b.Dot(corners_);
-    probes_[i].excess = p.excess;
-    if (p.excess >= 0) keep[i] = 0, all = false;
+    probes_[i].excess = points_[i].v - points_[i].b.Dot(corners_);
+    if (probes_[i].excess >= 0) {
+      keep[i] = 0;
+      removed = true;
+    }
   }
-  if (!all) Compact(keep);
+  if (removed) Compact(keep);
 }
 
 void SawtoothUpperBound::Compact(const std::vector<char>& keep) {
@@ -176,9 +176,9 @@ void SawtoothUpperBound::Compact(const std::vector<char>& keep) {
   entries_.swap(kept);
 }
 
-void SawtoothUpperBound::AddProbe(const Point& p) {
+void SawtoothUpperBound::AddProbe(const Point& p, double excess) {
   const size_t n = p.b.idx.size(), k = std::min<size_t>(n, kPrefix);
-  Probe q{SupportBits(p.b), p.excess, entries_.size(), static_cast<uint32_t>(k), 0, n > k};
+  Probe q{SupportBits(p.b), excess, entries_.size(), static_cast<uint32_t>(k), 0, n > k};
   std::vector<Entry>& all = add_scratch_;
   all.clear();
   for (size_t j = 0; j < n; ++j) all.push_back({p.b.val[j], p.b.idx[j]});
@@ -204,10 +204,10 @@ bool SawtoothUpperBound::Update(const SparseBelief& b, double v, Cache* cache) {
   }
   double cur = cache ? Value(b, cache) : Value(b);
   if (v >= cur - 1e-12 * (1 + std::abs(cur))) return false;
-  Point p{b, v, v - b.Dot(corners_), next_id_++};
-  if (p.excess >= 0) return false;
-  AddProbe(p);
-  points_.push_back(std::move(p));
+  const double excess = v - b.Dot(corners_);
+  if (excess >= 0) return false;
+  points_.push_back({b, v, next_id_++});
+  AddProbe(points_.back(), excess);
   ++version_;
   if (points_.size() > 2 * pruned_size_ + 64) Prune();
   return true;
@@ -261,7 +261,6 @@ void SawtoothUpperBound::Prune() {
     for (size_t k = 0; k < b.idx.size(); ++k) dense[b.idx[k]] = 0;
     if (b.Dot(corners_) + best <= points_[i].v + 1e-12) {
       // Removed now so that later tests do not rely on it (excess 0 contributes nothing).
-      points_[i].excess = 0;
       probes_[i].excess = 0;
       keep[i] = 0;
     }

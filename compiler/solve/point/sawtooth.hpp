@@ -58,10 +58,9 @@ class SawtoothUpperBound {
   const Eigen::VectorXd& corners() const { return corners_; }
 
  private:
-  struct Point {
+  struct Point {  ///< an interior point; its excess v - c . b (< 0) is in its probe
     SparseBelief b;
     double v;
-    double excess;  ///< v - c . b  (< 0)
     int64_t id;
   };
   /// A point's entry as MinTerm reads it: b_i(s) and s.
@@ -79,15 +78,15 @@ class SawtoothUpperBound {
   static constexpr size_t kPrefix = 4;
   struct Probe {
     uint64_t support_bits;  ///< bit s % 64 set for every s in supp(b)
-    double excess;          ///< the point's excess (0 once Prune drops it)
+    double excess;          ///< v - c . b (< 0; 0 once Prune drops the point)
     uint64_t begin;         ///< its prefix in entries_
     uint32_t size;          ///< the prefix's length
     int32_t first;          ///< the state of its first entry (the largest b_i(s))
     bool whole;             ///< the point has entries beyond the prefix
   };
   static uint64_t SupportBits(const SparseBelief& b);
-  /// Appends p's probe and entries.
-  void AddProbe(const Point& p);
+  /// Appends the probe and prefix of p, whose excess is given.
+  void AddProbe(const Point& p, double excess);
   /// Keeps the points (and probes) with keep[i] set, in order.
   void Compact(const std::vector<char>& keep);
   /// min(best, min over points from position `from` of excess * ratio at b), b already
@@ -96,7 +95,8 @@ class SawtoothUpperBound {
   double MinTerm(size_t from, double best, const double* dense, uint64_t bits, int64_t* arg = nullptr) const;
   /// Whether point i's term at the belief in `dense` is below *best (then *best becomes it).
   bool Lowers(size_t i, const double* dense, double* best) const;
-  /// Whether the corners changed since version `v` leave cache's best_term the minimum.
+  /// Whether the corners changed since the cache's corner version leave its best_term the
+  /// minimum over the points it scanned.
   bool BestSurvivesCorners(const Cache& cache) const;
   double SawtoothOnly(const SparseBelief& b) const;
   void RecomputeExcess();
