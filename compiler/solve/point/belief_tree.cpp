@@ -23,8 +23,7 @@ Eigen::VectorXd CornerMax(const std::vector<Eigen::VectorXd>& v) {
 }  // namespace
 
 SearchState::SearchState(const ir::Model& m, const SolverOptions& opts, const StopControl& stop)
-    : m_(m),
-      pm_(m, PointThreads(opts), PointKernels(opts)),
+    : pm_(m, PointThreads(opts), PointKernels(opts)),
       stop_(stop),
       precision_(opts.point.precision),
       upper_(Eigen::VectorXd::Zero(m.num_states()), {}),

@@ -103,7 +103,6 @@ class SearchState {
   bool VectorFits() const;
   int NodeFor(SparseBelief b, int depth);
 
-  const ir::Model& m_;
   PointModel pm_;
   const StopControl& stop_;
   double precision_;

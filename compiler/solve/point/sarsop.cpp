@@ -13,7 +13,7 @@ namespace ipomdpc::solve::point {
 namespace {
 class SarsopSearch {
  public:
-  SarsopSearch(SearchState& st, double eps) : st_(st), g_(st.pm().discount()), eps_(eps) {}
+  explicit SarsopSearch(SearchState& st) : st_(st), g_(st.pm().discount()) {}
 
   /// One trial aiming at a root gap of eps.
   void Sample(double eps) {
@@ -106,14 +106,14 @@ class SarsopSearch {
 
   static constexpr int kMaxDepth = 2000;
   SearchState& st_;
-  double g_, eps_;
+  double g_;
 };
 }  // namespace
 
 diag::Expected<SolveResult> Sarsop::operator()(const ir::Model& m, const StopControl& stop) {
   if (auto err = CheckPointModel(m)) return *err;
   SearchState st(m, opts_, stop);
-  SarsopSearch search(st, opts_.point.precision);
+  SarsopSearch search(st);
   size_t pruned_at = st.lower().size();
   int64_t prune_visits = 0;
   return st.RunTrials("sarsop", opts_.point, [&](double eps) {
